@@ -1,0 +1,5 @@
+"""``python -m wearlib`` runs the command-line interface."""
+
+from wearlib.cli import main
+
+raise SystemExit(main())
