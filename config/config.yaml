@@ -1,0 +1,69 @@
+# The default campaign: the paper's experiment (DESIGN.md section 1; docs/workflow.md).
+# Every key is checked against workflow/schemas/config.schema.yaml before any job starts; a key this file
+# omits takes the schema's default. Lengths carry their unit in the key name; SI inside wearlib.
+
+# Results go to results/<campaign>/.
+campaign: reference
+
+# The mission: "reference" = the paper's 20 km track of 38 curves (wearlib.track.reference_track), or the path
+# of a track CSV with columns s_m, curvature_1pm, cant_mm, speed_kmh (wearlib.track.Track.from_csv).
+track:
+  source: reference
+
+# Vehicle parameter file (wearlib.vehicle.load_vehicle): the Aln663-like diesel railcar.
+vehicle: config/vehicles/aln663.yaml
+
+# Initial profiles: "S1002" / "UIC60" are generated analytically (EN 13715, 60E1); anything else is a profile
+# file (.csv, .prw, .prr) read by wearlib.profiles.read_profile.
+profiles:
+  wheel: S1002
+  rail: UIC60
+  # Slope at which the points of a rail *file* are stored (0 = as drawn; the Manchester file: 0.025).
+  rail_file_inclination: 0.0
+
+# Contact geometry (wearlib.contact.geometry.contact_table): rails inclined 1:40, standard gauge.
+contact:
+  gauge_m: 1.435
+  flange_back_distance_m: 1.360
+  rail_inclination: 0.025
+  shift_min_m: -0.015
+  shift_max_m: 0.015
+  shift_step_m: 5.0e-5
+
+# Vehicle-track simulation (wearlib.vehicle.simulate).
+simulation:
+  output_rate_hz: 100.0
+
+# One cascade per strategy (DESIGN.md 4.7).
+strategies:
+  - global
+  - local-three
+  - local-original
+  - local-linear
+  - local-squared
+
+# Iterations per cascade (simulate -> wear -> update); the DAG is static, a stopped cascade passes through.
+max_iterations: 4
+
+# Wear model (mirrors wearlib.wear.config.DEFAULT_WEAR_CONFIG; a test checks they agree).
+wear: {}
+
+# Step control, smoothing, profile update and stability (mirrors wearlib.update.config.DEFAULT_UPDATE_CONFIG).
+update:
+  wheel: ws1-mean
+  step_control: max-depth
+  max_depth_per_step_mm: 0.1
+  distance_per_step_km: 1000.0
+  smoothing_cutoff_mm: 5.0
+  smooth_profile: false
+  profile_smoothing_cutoff_mm: 2.0
+  flange_back_limit_mm: -60.0
+  field_side_limit_mm: 50.0
+  limits:
+    Sd_min_mm: 22.0
+    Sh_max_mm: 36.0
+    qR_min_mm: 6.5
+    conicity_max: 0.4
+  stability:
+    max_curvature_per_mm: 0.25
+    curvature_jump_per_mm: 0.1

@@ -1,0 +1,84 @@
+# Figures: per iteration (wearlib.report.iteration), campaign summary (wearlib.report.summary), track.
+
+
+rule report_iteration:
+    """Profile overlay, wear per wheel of the leading wheelset, contact-point map, rolling radius difference,
+    metrics of one iteration of one cascade."""
+    input:
+        wheel=lambda w: wheel_profile_of(w.strategy, int(w.iteration)),
+        profile=f"{ITER}/profile_worn.csv",
+        wear=f"{ITER}/wear.csv",
+        table=lambda w: f"{simulation_dir(w.strategy, int(w.iteration))}/contact_table.parquet",
+        metrics=f"{ITER}/metrics.json",
+    output:
+        png=report(
+            f"{ITER}/figures/iteration.png",
+            caption="../report/iteration.rst",
+            category="Iterations",
+            subcategory="{strategy}",
+            labels={"strategy": "{strategy}", "iteration": "{iteration}"},
+        ),
+        svg=f"{ITER}/figures/iteration.svg",
+    log:
+        log_of("report_iteration", "{strategy}/iter_{iteration}"),
+    benchmark:
+        bench_of("report_iteration", "{strategy}/iter_{iteration}")
+    threads: 1
+    resources:
+        **RES["report"],
+    script:
+        "../scripts/report_iteration.py"
+
+
+rule summary:
+    """Campaign summary: profile evolution per strategy, metrics against distance with the maintenance limits,
+    predicted distance to the first limit, the track, and the timing table from the benchmark files."""
+    input:
+        metrics=all_metrics(),
+        profiles=[f"{iteration_dir(s, i)}/profile_worn.csv" for s in STRATEGIES for i in range(N_ITERATIONS)],
+        initial=f"{INITIAL}/wheel.csv",
+        track=f"{RESULTS}/track.csv",
+        benchmarks=all_benchmarks(),
+    output:
+        metrics=f"{RESULTS}/summary/metrics.csv",
+        limits=f"{RESULTS}/summary/distance_to_limit.csv",
+        timings=f"{RESULTS}/summary/timings.csv",
+        evolution=report(
+            f"{RESULTS}/summary/profile_evolution.png",
+            caption="../report/profile_evolution.rst",
+            category="Summary",
+        ),
+        metrics_figure=report(
+            f"{RESULTS}/summary/metrics.png",
+            caption="../report/metrics.rst",
+            category="Summary",
+        ),
+        limits_figure=report(
+            f"{RESULTS}/summary/distance_to_limit.png",
+            caption="../report/distance_to_limit.rst",
+            category="Summary",
+        ),
+        timings_figure=report(
+            f"{RESULTS}/summary/timings.png",
+            caption="../report/timings.rst",
+            category="Summary",
+        ),
+        track_figure=report(
+            f"{RESULTS}/summary/track.png",
+            caption="../report/track.rst",
+            category="Summary",
+        ),
+    params:
+        strategies=STRATEGIES,
+        iterations=N_ITERATIONS,
+        results=RESULTS,
+        update_cfg=config["update"],
+    log:
+        log_of("summary", "summary"),
+    benchmark:
+        bench_of("summary", "summary")
+    threads: 1
+    resources:
+        **RES["report"],
+    script:
+        "../scripts/summary.py"

@@ -1,0 +1,56 @@
+# Mission wear of one iteration with the cascade's strategy, and the single-pass comparison of every strategy.
+
+
+rule wear:
+    """Archard wear of the mission with this cascade's strategy (wearlib.wear.compute_wear)."""
+    input:
+        unpack(lambda w: previous_iteration(w, "wear.csv")),
+        contacts=lambda w: f"{simulation_dir(w.strategy, int(w.iteration))}/contacts.parquet",
+        wheel=lambda w: wheel_profile_of(w.strategy, int(w.iteration)),
+    output:
+        wear=f"{ITER}/wear.csv",
+        stats=f"{ITER}/wear_stats.json",
+    params:
+        wear_cfg=config["wear"],
+    log:
+        log_of("wear", "{strategy}/iter_{iteration}"),
+    benchmark:
+        bench_of("wear", "{strategy}/iter_{iteration}")
+    threads: 2
+    resources:
+        **RES["wear"],
+    script:
+        "../scripts/wear.py"
+
+
+rule comparison:
+    """The paper's experiment: every strategy on the same iteration-0 simulation (wearlib.wear.compare)."""
+    input:
+        contacts=f"{INITIAL}/contacts.parquet",
+        wheel=f"{INITIAL}/wheel.csv",
+    output:
+        areas=f"{RESULTS}/comparison/areas.csv",
+        peaks=f"{RESULTS}/comparison/peaks.csv",
+        depth=f"{RESULTS}/comparison/depth_leading_left.csv",
+        figure_global=report(
+            f"{RESULTS}/comparison/global_vs_local.png",
+            caption="../report/comparison_global.rst",
+            category="Comparison of strategies",
+        ),
+        figure_local=report(
+            f"{RESULTS}/comparison/local_strategies.png",
+            caption="../report/comparison_local.rst",
+            category="Comparison of strategies",
+        ),
+    params:
+        wear_cfg=config["wear"],
+        strategies=["global", "local-three", "local-original", "local-linear", "local-squared"],
+    log:
+        log_of("comparison", "comparison"),
+    benchmark:
+        bench_of("comparison", "comparison")
+    threads: 2
+    resources:
+        **RES["wear"],
+    script:
+        "../scripts/comparison.py"
