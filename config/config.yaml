@@ -46,7 +46,26 @@ strategies:
 max_iterations: 4
 
 # Wear model (mirrors wearlib.wear.config.DEFAULT_WEAR_CONFIG; a test checks they agree).
-wear: {}
+wear:
+  hardness_pa: 2.6e+9        # hardness H of the softer material (ER7 wheel steel)
+  wheel_share: 0.5           # share of the Archard volume on the wheel (paper eq. 1: k/2); the rest on the rail
+  mu: 0.3                    # friction coefficient for FASTSIM
+  G_pa: 82.0e+9              # shear modulus of steel
+  nu: 0.28                   # Poisson ratio
+  nx: 20                     # FASTSIM cells per strip (rolling direction), local strategies
+  ny: 20                     # FASTSIM strips across the patch
+  bound: parabolic           # FASTSIM traction bound: parabolic (original) or elliptic
+  grid_step_m: 1.0e-4        # lateral grid of the accumulated wheel and rail depth (0.1 mm)
+  rail_grid_min_m: -0.040
+  rail_grid_max_m: 0.040
+  global_slip: creepage      # global sliding speed: creepage (V sqrt(xi^2+eta^2)) or creepage_and_spin
+  map:                       # the paper's Table 1 (KTH map): zones in (sliding speed, pressure / hardness)
+    name: KTH (seed paper Table 1)
+    zones:
+      - {name: mild1, k: 1.43e-4, v_m_s: "[0, 0.2)", p_over_h: "[0, 0.8)"}
+      - {name: severe, k: 1.0e-3, v_m_s: "[0.2, 0.7]", p_over_h: "[0, 0.8)"}
+      - {name: mild2, k: 1.43e-4, v_m_s: "(0.7, inf)", p_over_h: "[0, 0.8)"}
+      - {name: seizure, k: 1.0e-2, v_m_s: "[0, inf)", p_over_h: "[0.8, inf)"}
 
 # Step control, smoothing, profile update and stability (mirrors wearlib.update.config.DEFAULT_UPDATE_CONFIG).
 update:

@@ -1,0 +1,259 @@
+"""The Snakemake workflow end to end on the tiny campaign (tests/workflow/config.yaml).
+
+Each test works in a temporary copy of the repository's workflow files (Snakefile, config/, workflow/, the tiny
+config and track) and runs ``python -m snakemake`` there. The full workflow runs once per session
+(``tiny_run``); a second, interrupted-then-resumed run (``resumed_run``) must end with the same numbers.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.workflow
+
+REPO = Path(__file__).resolve().parents[2]
+CAMPAIGN = "tiny"
+STRATEGIES = ("global", "local-three")
+N_ITER = 2
+RESULTS = Path("results") / CAMPAIGN
+TIMEOUT = 600  # s, per snakemake call
+
+
+def make_copy(dest: Path) -> Path:
+    """Copy what a user's clone needs to run the workflow into ``dest``."""
+    dest.mkdir(parents=True, exist_ok=True)
+    shutil.copy2(REPO / "Snakefile", dest / "Snakefile")
+    shutil.copytree(REPO / "workflow", dest / "workflow", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(REPO / "config", dest / "config", ignore=shutil.ignore_patterns("__pycache__"))
+    (dest / "tests" / "workflow").mkdir(parents=True)
+    for name in ("config.yaml", "track.csv"):
+        shutil.copy2(REPO / "tests" / "workflow" / name, dest / "tests" / "workflow" / name)
+    return dest
+
+
+def _env() -> dict[str, str]:
+    env = dict(os.environ)
+    env["MPLBACKEND"] = "Agg"
+    env["PATH"] = str(Path(sys.executable).parent) + os.pathsep + env.get("PATH", "")
+    return env
+
+
+def snakemake_cmd(*args: str, configfiles: tuple[str, ...] = ("tests/workflow/config.yaml",)) -> list[str]:
+    return [sys.executable, "-m", "snakemake", "--cores", "2", "--configfile", *configfiles, *args]
+
+
+def run_snakemake(cwd: Path, *args: str, check: bool = True, **kw) -> subprocess.CompletedProcess:
+    proc = subprocess.run(
+        snakemake_cmd(*args, **kw), cwd=cwd, env=_env(), capture_output=True, text=True, timeout=TIMEOUT
+    )
+    if check and proc.returncode != 0:
+        pytest.fail(f"snakemake {' '.join(args)} failed ({proc.returncode}):\n{proc.stderr[-6000:]}")
+    return proc
+
+
+def job_counts(output: str) -> dict[str, int]:
+    """The 'Job stats' table of a snakemake (dry) run: rule -> number of jobs."""
+    counts: dict[str, int] = {}
+    block = output.split("Job stats:", 1)
+    if len(block) < 2:
+        return counts
+    for line in block[1].splitlines()[3:]:
+        m = re.match(r"^(\S+)\s+(\d+)$", line.strip())
+        if not m:
+            break
+        if m.group(1) != "total":
+            counts[m.group(1)] = int(m.group(2))
+    return counts
+
+
+def metrics_files(root: Path) -> dict[str, bytes]:
+    out = {}
+    for s in STRATEGIES:
+        for i in range(N_ITER):
+            p = root / RESULTS / s / f"iter_{i:03d}" / "metrics.json"
+            out[str(p.relative_to(root))] = p.read_bytes()
+    return out
+
+
+@pytest.fixture(scope="session")
+def tiny_run(tmp_path_factory) -> Path:
+    """The tiny campaign run once, to the end."""
+    root = make_copy(tmp_path_factory.mktemp("run1"))
+    run_snakemake(root)
+    return root
+
+
+@pytest.fixture(scope="session")
+def resumed_run(tmp_path_factory) -> Path:
+    """A second run of the tiny campaign, interrupted (SIGINT to the process group, as Ctrl-C does) once its
+    first contact table exists, i.e. before any simulation, then resumed with the same command."""
+    root = make_copy(tmp_path_factory.mktemp("run2"))
+    marker = root / RESULTS / "initial" / "contact_table.parquet"
+    proc = subprocess.Popen(
+        snakemake_cmd(), cwd=root, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        start_new_session=True,
+    )
+    deadline = time.monotonic() + TIMEOUT
+    while not marker.exists() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.2)
+    interrupted = proc.poll() is None
+    if interrupted:
+        os.killpg(proc.pid, signal.SIGINT)
+    out, _ = proc.communicate(timeout=120)
+    assert interrupted, f"the run ended before it could be interrupted:\n{out[-3000:]}"
+    assert proc.returncode != 0, "an interrupted snakemake must not report success"
+    assert not (root / RESULTS / "summary" / "metrics.csv").exists()
+    run_snakemake(root)  # resume: the same command
+    return root
+
+
+def test_dry_run_plans_the_static_dag(tmp_path):
+    root = make_copy(tmp_path / "dry")
+    proc = run_snakemake(root, "-n")
+    counts = job_counts(proc.stdout + proc.stderr)
+    n_s = len(STRATEGIES)
+    assert counts == {
+        "track": 1,
+        "profiles": 1,
+        "contact_table": 1 + n_s * (N_ITER - 1),  # iteration 0 shared by every strategy
+        "simulate": 1 + n_s * (N_ITER - 1),
+        "wear": n_s * N_ITER,
+        "update": n_s * N_ITER,
+        "report_iteration": n_s * N_ITER,
+        "comparison": 1,
+        "summary": 1,
+        "all": 1,
+    }
+    assert not (root / "results").exists(), "a dry run must not write results"
+
+
+def test_full_run_outputs_are_valid(tiny_run):
+    from wearlib.contact.geometry import load_contact_table
+    from wearlib.contacts import read_contacts
+    from wearlib.profiles import read_profile
+    from wearlib.update.metrics import STATUSES, read_metrics
+    from wearlib.wear import read_wear
+
+    res = tiny_run / RESULTS
+    # Iteration 0 is simulated once, in initial/, and shared.
+    contacts0 = read_contacts(res / "initial" / "contacts.parquet")
+    assert len(contacts0) > 0 and contacts0["N"].gt(0).any()
+    assert set(contacts0["wheelset"]) >= {1}
+    assert len(load_contact_table(res / "initial" / "contact_table.parquet")) > 0
+    for s in STRATEGIES:
+        assert not (res / s / "iter_000" / "contacts.parquet").exists()
+    previous_distance = 0.0
+    for s in STRATEGIES:
+        previous_distance = 0.0
+        for i in range(N_ITER):
+            d = res / s / f"iter_{i:03d}"
+            if i > 0:
+                read_contacts(d / "contacts.parquet")
+                load_contact_table(d / "contact_table.parquet")
+            wear = read_wear(d / "wear.csv")
+            assert wear is not None
+            json.loads((d / "wear_stats.json").read_text())
+            profile = read_profile(d / "profile_worn.csv")
+            assert profile.is_wheel
+            m = read_metrics(d / "metrics.json")
+            assert m["status"] in STATUSES
+            if m["status"] not in ("stopped", "unstable"):
+                assert m["cumulative_distance_m"] > previous_distance
+                previous_distance = m["cumulative_distance_m"]
+            for fig in ("iteration.png", "iteration.svg"):
+                assert (d / "figures" / fig).stat().st_size > 1000
+        last = read_metrics(res / s / f"iter_{N_ITER - 1:03d}" / "metrics.json")
+        assert last["status"] in ("last-iteration", "stopped", "limit-reached", "unstable")
+    for name in ("areas.csv", "peaks.csv", "global_vs_local.png", "local_strategies.png"):
+        assert (res / "comparison" / name).stat().st_size > 0
+    for name in ("metrics.csv", "distance_to_limit.csv", "timings.csv", "profile_evolution.png", "metrics.png",
+                 "distance_to_limit.png", "timings.png", "track.png"):
+        assert (res / "summary" / name).stat().st_size > 0
+    leftovers = [p for p in res.rglob("*.tmp")]
+    assert not leftovers, f"temporary files left behind: {leftovers}"
+    # Every job logged to its own file.
+    assert (res / "logs" / "simulate" / "initial.log").read_text().strip()
+
+
+def test_forced_wear_rerun_rebuilds_only_its_dependents(tiny_run, tmp_path):
+    root = tmp_path / "rerun"
+    shutil.copytree(tiny_run, root, symlinks=True)
+    target = f"{RESULTS}/global/iter_001/wear.csv"
+    before = {p: p.stat().st_mtime_ns for p in (root / RESULTS).rglob("*") if p.is_file()}
+    # What would `snakemake -f <wear>` followed by a full run redo? Only the wear and what depends on it.
+    plan = run_snakemake(root, "-n", "--forcerun", target)
+    counts = job_counts(plan.stdout + plan.stderr)
+    assert counts == {"wear": 1, "update": 1, "report_iteration": 1, "summary": 1, "all": 1}, counts
+    # Rerun that one step for real: exactly one job runs, nothing else is touched.
+    run_snakemake(root, target, "-f")
+    changed = sorted(str(p.relative_to(root)) for p, t in before.items() if p.stat().st_mtime_ns != t)
+    allowed = {target, f"{RESULTS}/global/iter_001/wear_stats.json", f"{RESULTS}/logs/wear/global/iter_001.log",
+               f"{RESULTS}/benchmarks/wear/global/iter_001.tsv"}
+    assert set(changed) <= allowed and target in changed, changed
+    # The rerun wear is identical (deterministic), so the downstream results would not change.
+    assert (root / target).read_bytes() == (tiny_run / target).read_bytes()
+
+
+def test_interrupted_run_resumes_to_the_same_numbers(tiny_run, resumed_run):
+    assert metrics_files(resumed_run).keys() == metrics_files(tiny_run).keys()
+    for name, data in metrics_files(tiny_run).items():
+        assert metrics_files(resumed_run)[name] == data, f"{name} differs after the interrupted run resumed"
+    # Nothing left to do after the resume.
+    proc = run_snakemake(resumed_run, "-n")
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+def test_two_runs_give_identical_metrics_and_wear(tiny_run, resumed_run):
+    # The second run recomputed every simulation, wear and update (it was interrupted before the first
+    # simulation), so these are two independent computations of the same config.
+    for s in STRATEGIES:
+        for i in range(N_ITER):
+            rel = RESULTS / s / f"iter_{i:03d}"
+            for name in ("metrics.json", "wear.csv", "profile_worn.csv"):
+                assert (tiny_run / rel / name).read_bytes() == (resumed_run / rel / name).read_bytes(), rel / name
+    assert (tiny_run / RESULTS / "summary" / "metrics.csv").read_bytes() == (
+        resumed_run / RESULTS / "summary" / "metrics.csv"
+    ).read_bytes()
+
+
+BAD_CONFIGS = {
+    # case: (config text merged over the tiny config, what the first error line must say)
+    "unknown key": ("update:\n  max_depth_per_step: 0.1\n", "unknown configuration key update.max_depth_per_step;"),
+    "unknown top-level key": ("iterations: 3\n", "unknown configuration key iterations;"),
+    "wrong type": ("wear:\n  nx: twenty\n", "invalid configuration at 'wear.nx'"),
+    "negative value": ("update:\n  max_depth_per_step_mm: -0.1\n",
+                       "invalid configuration at 'update.max_depth_per_step_mm'"),
+    "negative nested value": ("update:\n  limits:\n    Sd_min_mm: -1\n",
+                              "invalid configuration at 'update.limits.Sd_min_mm'"),
+    "unknown strategy": ("strategies: [global, local-cubic]\n", "'local-cubic' is not one of"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_CONFIGS))
+def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, case):
+    text, key = BAD_CONFIGS[case]
+    root = make_copy(tmp_path / "bad")
+    (root / "bad.yaml").write_text(text)
+    proc = run_snakemake(root, configfiles=("tests/workflow/config.yaml", "bad.yaml"), check=False)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert key in out, out[-3000:]
+    assert not (root / "results").exists(), "a job ran despite the invalid config"
+
+
+def test_report_html(tiny_run, tmp_path):
+    root = tmp_path / "report"
+    shutil.copytree(tiny_run, root, symlinks=True)
+    run_snakemake(root, "--report", "report.html")
+    html = (root / "report.html").read_text(errors="replace")
+    assert len(html) > 10_000 and "iteration.png" in html
