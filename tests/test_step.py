@@ -1,0 +1,72 @@
+"""Step control (wearlib/update/step.py): driving wheel, scale to max depth or distance, recorded distances."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from wearlib.update.config import validate_update_config
+from wearlib.update.step import select_wheel_wear, step_scale, wheel_columns
+
+
+@pytest.fixture
+def depth():
+    grid = np.linspace(-0.05, 0.05, 11)
+    return pd.DataFrame({
+        "ws2_left": np.full(11, 3e-7),
+        "ws1_right": np.linspace(0, 2e-7, 11),
+        "ws1_left": np.linspace(2e-7, 0, 11),
+        "ws2_right": np.full(11, 1e-7),
+    }, index=grid)
+
+
+def test_wheel_columns_are_ordered():
+    assert wheel_columns({"ws2_left": 0, "ws1_right": 0, "ws1_left": 0, "y": 0}) == ["ws1_left", "ws1_right", "ws2_left"]
+
+
+def test_leading_wheelset_mean_is_the_pointwise_average(depth):
+    d, cols = select_wheel_wear(depth, "ws1-mean")
+    assert cols == ["ws1_left", "ws1_right"]
+    np.testing.assert_allclose(d, np.full(11, 1e-7))
+
+
+def test_other_choices(depth):
+    d, cols = select_wheel_wear(depth, "max")
+    assert cols == ["ws2_left"] and d.max() == pytest.approx(3e-7)
+    d, cols = select_wheel_wear(depth, "all-mean")
+    assert len(cols) == 4 and d[0] == pytest.approx((2e-7 + 0 + 3e-7 + 1e-7) / 4)
+    d, cols = select_wheel_wear(depth, "ws2_right")
+    assert cols == ["ws2_right"]
+    with pytest.raises(ValueError, match="ws3_left"):
+        select_wheel_wear(depth, "ws3_left")
+    bad = depth.assign(ws1_left=-depth["ws1_left"] - 1e-9)
+    with pytest.raises(ValueError, match="negative"):
+        select_wheel_wear(bad, "ws1-mean")
+
+
+def test_scale_to_max_depth_and_recorded_distances():
+    cfg = validate_update_config({"max_depth_per_step_mm": 0.1})
+    st = step_scale(2.5e-6, 20e3, cfg, cumulative_before=1.5e6)
+    assert st.scale == pytest.approx(1e-4 / 2.5e-6)  # 40: the step removes 0.1 mm at the peak
+    assert st.step_distance == pytest.approx(40 * 20e3)  # the step stands for 40 missions of 20 km
+    assert st.cumulative_distance == pytest.approx(1.5e6 + 800e3)
+    assert st.mission_distance == 20e3 and st.mode == "max-depth"
+
+
+def test_scale_to_fixed_distance():
+    cfg = validate_update_config({"step_control": "distance", "distance_per_step_km": 500.0})
+    st = step_scale(2.5e-6, 20e3, cfg)
+    assert st.scale == pytest.approx(25.0)
+    assert st.step_distance == pytest.approx(500e3)
+    assert st.cumulative_distance == pytest.approx(500e3)
+
+
+def test_step_errors():
+    cfg = validate_update_config()
+    with pytest.raises(ValueError, match="no wear"):
+        step_scale(0.0, 20e3, cfg)
+    with pytest.raises(ValueError, match="mission distance"):
+        step_scale(1e-6, 0.0, cfg)
+    # in distance mode zero wear is a valid (empty) step
+    assert step_scale(0.0, 20e3, validate_update_config({"step_control": "distance"})).scale > 0
