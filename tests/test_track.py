@@ -1,0 +1,343 @@
+"""Tests of wearlib.track: the Track type, CSV I/O, the builders and the paper's reference track.
+
+The checks are made from the track's own arrays against the limits of the brief (20 km, 38 curves, 120 km/h,
+0.6 m/s^2, 160 mm, 1 mm/m, 50 mm/s, 0.5 m/s^2), computed here independently of the design code.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from wearlib.track import (
+    DesignRules,
+    Track,
+    TrackError,
+    constant_curve,
+    curve_cant,
+    curve_speed,
+    reference_layout,
+    reference_track,
+    straight,
+    transition_length,
+)
+
+G, S0 = 9.81, 1.5
+V_MAX = 120.0 / 3.6
+REPO = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def ref() -> Track:
+    return reference_track()
+
+
+@pytest.fixture(scope="module")
+def dense(ref):
+    """The reference track sampled every 0.25 m (s, curvature, cant, speed)."""
+    s = np.linspace(0.0, ref.end, 80_001)
+    return (s, *ref.at(s))
+
+
+# ---------------------------------------------------------------- hand-computed design values
+
+
+def test_design_values_by_hand():
+    # R = 300 m at full cant: V = sqrt(300 (0.6 + 9.81 * 0.16 / 1.5)) = sqrt(493.92) = 22.2243 m/s = 80.01 km/h
+    assert curve_speed(300.0) == pytest.approx(math.sqrt(493.92), rel=1e-12)
+    assert curve_speed(300.0) * 3.6 == pytest.approx(80.0075, abs=1e-3)
+    # R = 800 m is limited by 120 km/h: h = 1.5 / 9.81 (33.333^2 / 800 - 0.6) = 0.120625 m
+    assert curve_speed(800.0) == pytest.approx(V_MAX)
+    assert curve_cant(800.0, V_MAX) == pytest.approx(1.5 / 9.81 * (V_MAX**2 / 800.0 - 0.6), rel=1e-12)
+    assert curve_cant(800.0, V_MAX) == pytest.approx(0.120625, abs=1e-6)
+    # R = 2000 m: V^2/R = 0.556 < 0.6 without cant -> no cant; R = 200 m: full cant
+    assert curve_cant(2000.0, V_MAX) == 0.0
+    assert curve_cant(200.0, curve_speed(200.0)) == pytest.approx(0.160)
+    # Transition: 160 mm at 1 mm/m -> 160 m (the 50 mm/s rule gives 18.15 * 0.16 / 0.05 = 58 m)
+    assert transition_length(0.160, curve_speed(200.0)) == 160.0
+    # Rate rule dominates at high speed: 0.1 m at 80 m/s -> 80 * 0.1 / 0.05 = 160 m > 100 m
+    assert transition_length(0.100, 80.0) == 160.0
+    # Minimum length for a curve without cant
+    assert transition_length(0.0, V_MAX) == 50.0
+    assert transition_length(0.0, V_MAX, DesignRules(min_transition_length=75.0)) == 75.0
+
+
+def test_design_rules_reject_bad_values():
+    with pytest.raises(TrackError, match="max_acceleration"):
+        DesignRules(max_acceleration=0.0)
+    with pytest.raises(TrackError, match="cant_max"):
+        DesignRules(cant_max=2.0)
+    with pytest.raises(TrackError, match="radius"):
+        curve_speed(-5.0)
+
+
+# ---------------------------------------------------------------- the reference track
+
+
+def test_reference_length_and_curve_list(ref):
+    assert ref.start == 0.0 and ref.end == 20_000.0 and ref.length == 20_000.0
+    curves = ref.curves()
+    assert len(curves) == 38
+    radii = list(range(200, 2001, 100))
+    np.testing.assert_allclose(curves["radius_m"], radii + radii, rtol=1e-12)
+    assert list(curves["direction"]) == ["left"] * 19 + ["right"] * 19
+    assert np.all(np.diff(curves["start_m"]) > 0)
+
+
+def test_reference_curves_within_limits_and_as_fast_as_allowed(ref):
+    c = ref.curves()
+    v, h, r = c["speed_mps"].to_numpy(), c["cant_m"].to_numpy(), c["radius_m"].to_numpy()
+    a_nc = v**2 / r - G * h / S0
+    assert np.all(a_nc <= 0.6 + 1e-9)
+    assert np.all(v <= V_MAX + 1e-9)
+    assert np.all((h >= 0.0) & (h <= 0.160 + 1e-12))
+    # Not needlessly slow: each curve is either at 120 km/h or at full cant with a_nc = 0.6
+    at_vmax = np.isclose(v, V_MAX, rtol=1e-12)
+    at_limit = np.isclose(h, 0.160, rtol=1e-12) & np.isclose(a_nc, 0.6, rtol=1e-9)
+    assert np.all(at_vmax | at_limit)
+    # ... and the cant is the least that keeps a_nc at 0.6 (0 where V^2/R < 0.6)
+    balanced = np.isclose(a_nc, 0.6, rtol=1e-9) | ((h == 0.0) & (v**2 / r < 0.6))
+    assert np.all(balanced)
+    # Spot values: R = 200 m at 65.3 km/h, R >= 700 m at 120 km/h
+    assert v[0] * 3.6 == pytest.approx(65.33, abs=0.01)
+    assert np.all(v[5:19] == pytest.approx(V_MAX))
+
+
+def test_reference_speed_and_cant_constant_in_every_curve(ref):
+    for row in ref.curves().itertuples():
+        s = np.linspace(row.start_m, row.end_m, 401)
+        k, h, v = ref.at(s)
+        assert np.ptp(v) <= 1e-9 * v[0], f"speed changes inside curve at {row.start_m:.0f} m"
+        circ = np.linspace(row.circular_start_m, row.circular_end_m, 51)
+        kc, hc, _ = ref.at(circ)
+        assert np.ptp(hc) <= 1e-12 and np.ptp(kc) <= 1e-15
+
+
+def test_reference_cant_gradient_and_rate(dense):
+    s, k, h, v = dense
+    gradient = np.abs(np.diff(h)) / np.diff(s)
+    assert gradient.max() <= 1.0e-3 * (1 + 1e-9)
+    rate = gradient * 0.5 * (v[1:] + v[:-1])  # dh/dt = V dh/ds
+    assert rate.max() <= 0.050 * (1 + 1e-9)
+    assert gradient.max() > 0.9e-3  # the limit is actually used (160 mm over 160 m)
+
+
+def test_reference_accelerations_on_tangents_only(dense, ref):
+    s, k, h, v = dense
+    accel = 0.5 * np.diff(v**2) / np.diff(s)  # dV/dt = V dV/ds = d(V^2/2)/ds
+    assert np.abs(accel).max() <= 0.5 * (1 + 1e-9)
+    assert np.abs(accel).max() >= 0.5 * (1 - 1e-9)  # the ramps exist and use the limit
+    assert v.max() <= V_MAX * (1 + 1e-12)
+    # wherever the speed changes between two nodes, both nodes are on straight track without cant
+    changing = np.abs(np.diff(ref.speed)) > 0.0
+    assert changing.sum() >= 20
+    for side in (ref.curvature[:-1], ref.curvature[1:], ref.cant[:-1], ref.cant[1:]):
+        assert np.all(side[changing] == 0.0)
+    # and no sample where the speed changes lies inside a curve
+    mid = 0.5 * (s[1:] + s[:-1])[np.abs(np.diff(v)) > 1e-12]
+    for row in ref.curves().itertuples():
+        assert not np.any((mid > row.start_m + 0.25) & (mid < row.end_m - 0.25))
+
+
+def test_reference_curvature_continuous_clothoids(dense, ref):
+    s, k, h, v = dense
+    ds = s[1] - s[0]
+    # largest curvature change per step: 1/200 m over the shortest transition of a 200 m curve (160 m)
+    assert np.abs(np.diff(k)).max() <= (1 / 200) / 160.0 * ds * (1 + 1e-6)
+    # in each transition the curvature is linear in s (clothoid) and follows the cant ramp
+    for row in ref.curves().itertuples():
+        lt = row.circular_start_m - row.start_m
+        kmid, hmid, _ = ref.at(row.start_m + 0.5 * lt)
+        assert abs(kmid) == pytest.approx(0.5 / row.radius_m, rel=1e-9)
+        assert hmid == pytest.approx(0.5 * row.cant_m, rel=1e-9, abs=1e-15)
+
+
+def test_reference_duration_matches_integral(ref, dense):
+    s, k, h, v = dense
+    t_num = np.sum(np.diff(s) * 0.5 * (1 / v[1:] + 1 / v[:-1]))  # trapezoid of ds / V
+    assert ref.duration == pytest.approx(t_num, rel=1e-5)
+    assert 600.0 < ref.duration < 780.0  # "about 12 minutes of running" (issue 5)
+
+
+def test_reference_layout_default_documented(ref):
+    layout = reference_layout()
+    c = layout.curves
+    assert np.all(c["circular_m"] == 150.0)
+    tangents = layout.tangents
+    assert tangents.size == 39
+    assert tangents[19] == 790.0  # 120 -> 65.3 km/h at 0.5 m/s^2 needs 782 m, rounded up to 10 m
+    others = np.delete(tangents, 19)
+    assert np.ptp(others) < 1e-9
+    total = np.sum(2 * c["transition_m"] + c["circular_m"]) + tangents.sum()
+    assert total == pytest.approx(20_000.0, abs=1e-9)
+
+
+def test_reference_tangent_too_short_names_curves():
+    with pytest.raises(TrackError, match=r"curve 19 \(left, R = 2000 m\) and curve 20 \(right, R = 200 m\)"):
+        reference_track(tangent_length=200.0, total_length=None)
+
+
+def test_reference_does_not_fit():
+    with pytest.raises(TrackError, match="do not fit"):
+        reference_track(total_length=10_000.0)
+
+
+def test_reference_fixed_tangents_must_add_up():
+    with pytest.raises(TrackError, match="add up"):
+        reference_track(radii=[300.0], tangent_length=100.0)
+    track = reference_track(radii=[300.0], tangent_length=100.0, total_length=None)
+    assert track.length == pytest.approx(4 * 160.0 + 2 * 150.0 + 3 * 100.0)
+
+
+def test_reference_is_deterministic():
+    assert reference_track() == reference_track()
+
+
+# ---------------------------------------------------------------- Track type
+
+
+def test_at_interpolates_vectorised_and_scalar():
+    track = Track([0.0, 100.0, 200.0], [0.0, 0.01, 0.01], [0.0, 0.1, 0.1], [10.0, 20.0, 20.0], name="t")
+    k, h, v = track.at(np.array([50.0, 150.0]))
+    np.testing.assert_allclose(k, [0.005, 0.01])
+    np.testing.assert_allclose(h, [0.05, 0.1])
+    # constant acceleration between nodes: V^2 linear in s
+    assert v[0] == pytest.approx(math.sqrt(0.5 * (100.0 + 400.0)))
+    assert isinstance(track.at(10.0)[0], float)
+    with pytest.raises(TrackError, match="outside"):
+        track.at(250.0)
+    assert track.at(250.0, extrapolate=True) == track.at(200.0)
+
+
+def test_time_and_position_are_inverse_and_exact():
+    # 0 -> 100 m accelerating from 10 to 20 m/s: a = (400 - 100) / 200 = 1.5 m/s^2, t = 10 / 1.5 = 6.667 s
+    track = Track([0.0, 100.0, 300.0], [0.0] * 3, [0.0] * 3, [10.0, 20.0, 20.0])
+    assert track.time_at(100.0) == pytest.approx(10.0 / 1.5, rel=1e-12)
+    assert track.duration == pytest.approx(10.0 / 1.5 + 10.0, rel=1e-12)
+    assert track.acceleration_at(50.0) == pytest.approx(1.5)
+    assert track.acceleration_at(200.0) == 0.0
+    s = np.linspace(0.0, 300.0, 31)
+    np.testing.assert_allclose(track.position_at(track.time_at(s)), s, atol=1e-9)
+
+
+def test_roll_angle_sign_convention():
+    left = constant_curve(300.0, 100.0, run_in=0.0)
+    right = constant_curve(300.0, 100.0, run_in=0.0, direction="right")
+    s = left.end
+    # left-hand curve: the outer (right) rail is raised, so the left side is low: roll < 0
+    assert left.roll_angle_at(s) == pytest.approx(-math.asin(0.160 / 1.5))
+    assert right.roll_angle_at(s) == pytest.approx(+math.asin(0.160 / 1.5))
+    assert left.unbalanced_acceleration_at(s) == pytest.approx(0.6)
+
+
+def test_constant_curve_and_straight_builders():
+    track = constant_curve(300.0, 500.0)
+    assert track.length == pytest.approx(100.0 + 160.0 + 500.0)
+    k, h, v = track.at(track.end)
+    assert k == pytest.approx(1 / 300.0) and h == pytest.approx(0.160) and v == pytest.approx(curve_speed(300.0))
+    assert track.at(50.0) == (0.0, 0.0, pytest.approx(v))
+    (row,) = track.curves().itertuples()
+    assert row.direction == "left" and row.radius_m == pytest.approx(300.0)
+    out = constant_curve(1000.0, 200.0, speed=30.0, cant=0.05, direction="right", transition=60.0, run_out=40.0)
+    assert out.length == pytest.approx(100 + 60 + 200 + 60 + 40)
+    assert out.at(out.end)[0] == 0.0 and out.curves()["direction"].tolist() == ["right"]
+    st = straight(1000.0, 20.0)
+    assert st.duration == pytest.approx(50.0) and st.curves().empty
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "pattern"),
+    [
+        ({"s": [0.0, 0.0]}, "strictly increasing"),
+        ({"speed": [10.0, -1.0]}, "speed > 0"),
+        ({"speed": [10.0, 0.0]}, "speed > 0"),
+        ({"curvature": [0.0, 300.0]}, "curvature is 1/R"),
+        ({"cant": [0.05, 0.0]}, "tangent has no outer rail"),
+        ({"cant": [0.0, 160.0]}, r"\|cant\| <= 0.3"),
+        ({"curvature": [0.0, math.nan]}, "finite"),
+        ({"s": [0.0]}, "equal lengths"),
+    ],
+)
+def test_track_rejects_bad_arrays(kwargs, pattern):
+    args = {"s": [0.0, 100.0], "curvature": [0.0, 0.001], "cant": [0.0, 0.0], "speed": [10.0, 10.0]}
+    args.update(kwargs)
+    with pytest.raises(TrackError, match=pattern):
+        Track(**args)
+
+
+def test_reverse_curve_needs_zero_node():
+    with pytest.raises(TrackError, match="changes sign"):
+        Track([0.0, 100.0], [0.002, -0.002], [0.05, 0.05], [20.0, 20.0])
+    Track([0.0, 50.0, 100.0], [0.002, 0.0, -0.002], [0.05, 0.0, 0.05], [20.0] * 3)
+
+
+# ---------------------------------------------------------------- CSV
+
+
+def test_csv_round_trip_exact(tmp_path, ref):
+    path = ref.to_csv(tmp_path / "ref.csv")
+    back = Track.from_csv(path)
+    assert back == ref  # bit-identical arrays and the name
+    for a, b in ((back.cant, ref.cant), (back.speed, ref.speed), (back.s, ref.s)):
+        assert np.array_equal(a, b)
+    text = path.read_text().splitlines()
+    assert text[0] == "# wearlib track: reference" and text[1] == "s_m,curvature_1pm,cant_mm,speed_kmh"
+    assert text[-1] == "20000.0,0.0,0,120"  # SI 33.333... m/s is written as a plain 120 km/h
+
+
+def test_csv_round_trip_random_values(tmp_path):
+    rng = np.random.default_rng(3)
+    n = 500
+    s = np.cumsum(rng.uniform(0.1, 50.0, n))
+    k = rng.uniform(1e-4, 1e-2, n)
+    h = rng.uniform(-0.2, 0.2, n)
+    v = rng.uniform(0.1, 90.0, n)
+    track = Track(s, k, h, v, name="random")
+    assert Track.from_csv(track.to_csv(tmp_path / "r.csv")) == track
+
+
+def test_csv_units_converted(tmp_path):
+    path = tmp_path / "user.csv"
+    path.write_text("s_m,curvature_1pm,cant_mm,speed_kmh\n0,0,0,72\n100,0.002,80,72\n")
+    track = Track.from_csv(path)
+    assert track.name == "user"
+    assert track.cant[1] == 0.08 and track.speed[0] == 20.0 and track.curvature[1] == 0.002
+
+
+def test_workflow_test_track_reads():
+    path = REPO / "tests" / "workflow" / "track.csv"
+    if not path.is_file():
+        pytest.skip("tests/workflow/track.csv not present")
+    track = Track.from_csv(path)
+    assert [c for c in track.curves()["direction"]] == ["left", "right"]
+
+
+@pytest.mark.parametrize(
+    ("body", "pattern"),
+    [
+        ("s_m,curvature_1pm,speed_kmh\n0,0,70\n10,0,70\n", r"missing column\(s\) 'cant_mm'"),
+        ("s_m,curvature_1pm,cant_mm,speed_kmh\n0,0,0,70\n10,nan,0,70\n", r"'curvature_1pm' row 1 \(line 3.*finite"),
+        ("s_m,curvature_1pm,cant_mm,speed_kmh\n0,0,0,70\n10,0,0,\n", r"'speed_kmh' row 1 \(line 3.*not a number"),
+        ("s_m,curvature_1pm,cant_mm,speed_kmh\n0,0,0,70\n10,0,0,-70\n", r"'speed' row 1 \(line 3.*speed > 0"),
+        ("s_m,curvature_1pm,cant_mm,speed_kmh\n0,0,0,70\n0,0,0,70\n", r"'s' row 1 \(line 3.*strictly increasing"),
+        ("s_m,curvature_1pm,cant_mm,speed_kmh\n10,0,0,70\n5,0,0,70\n", "strictly increasing"),
+        ("s_m,curvature_1pm,cant_mm,speed_kmh\n0,0,0,70\n10,0,zero,70\n", r"'cant_mm' row 1.*'zero' is not a number"),
+        ("s_m,curvature_1pm,cant_mm,speed_kmh\n", "no data rows"),
+        ("", "no column header"),
+        ("s_m,curvature_1pm,cant_mm,speed_kmh\n0,0,0,70\n", "at least 2"),
+    ],
+)
+def test_bad_csv(tmp_path, body, pattern):
+    path = tmp_path / "bad.csv"
+    path.write_text(body)
+    with pytest.raises(TrackError, match=pattern) as info:
+        Track.from_csv(path)
+    assert "bad.csv" in str(info.value)
+
+
+def test_missing_csv(tmp_path):
+    with pytest.raises(TrackError, match="not found"):
+        Track.from_csv(tmp_path / "none.csv")
