@@ -41,6 +41,10 @@ include: "workflow/rules/update.smk"
 include: "workflow/rules/report.smk"
 
 
+localrules:
+    all,
+
+
 rule all:
     input:
         all_targets(),

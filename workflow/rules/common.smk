@@ -76,15 +76,15 @@ def wheel_of_simdir(wildcards) -> str:
     return f"{INITIAL}/wheel.csv" if strategy is None else wheel_profile_of(strategy, it)
 
 
-def previous_iteration(wildcards, name: str) -> dict:
-    """For iteration >= 1 of a cascade: the previous iteration's `name` file and its metrics."""
+def previous_iteration(wildcards, name: str | None = None) -> dict:
+    """For iteration >= 1 of a cascade: the previous iteration's metrics (and its `name` file, if given)."""
     it = int(wildcards.iteration)
     if it == 0:
         return {}
-    return {
-        "previous": f"{iteration_dir(wildcards.strategy, it - 1)}/{name}",
-        "previous_metrics": f"{iteration_dir(wildcards.strategy, it - 1)}/metrics.json",
-    }
+    files = {"previous_metrics": f"{iteration_dir(wildcards.strategy, it - 1)}/metrics.json"}
+    if name is not None:
+        files["previous"] = f"{iteration_dir(wildcards.strategy, it - 1)}/{name}"
+    return files
 
 
 def log_of(rule: str, *parts: str) -> str:

@@ -4,19 +4,18 @@
 rule update:
     """Scale and smooth the mission wear, remove it from the profile, record the stability metrics."""
     input:
-        unpack(lambda w: previous_iteration(w, "profile_worn.csv")),
+        unpack(previous_iteration),
         wheel=lambda w: wheel_profile_of(w.strategy, int(w.iteration)),
         wear=f"{ITER}/wear.csv",
         stats=f"{ITER}/wear_stats.json",
         table=lambda w: f"{simulation_dir(w.strategy, int(w.iteration))}/contact_table.parquet",
-        track=f"{RESULTS}/track.csv",
     output:
         profile=f"{ITER}/profile_worn.csv",
         metrics=f"{ITER}/metrics.json",
     params:
         update_cfg=config["update"],
         iteration=lambda w: int(w.iteration),
-        last_iteration=N_ITERATIONS - 1,
+        max_iterations=N_ITERATIONS,
     log:
         log_of("update", "{strategy}/iter_{iteration}"),
     benchmark:

@@ -124,7 +124,83 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    properties: {}
+    properties:
+      hardness_pa:
+        $ref: "#/$defs/positive"
+        default: 2.6e+9
+      wheel_share:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.5
+      mu:
+        $ref: "#/$defs/positive"
+        maximum: 10
+        default: 0.3
+      G_pa:
+        $ref: "#/$defs/positive"
+        default: 82.0e+9
+      nu:
+        type: number
+        minimum: 0
+        maximum: 0.5
+        default: 0.28
+      nx:
+        type: integer
+        minimum: 2
+        maximum: 400
+        default: 20
+      ny:
+        type: integer
+        minimum: 2
+        maximum: 400
+        default: 20
+      bound:
+        enum: [parabolic, elliptic]
+        default: parabolic
+      grid_step_m:
+        $ref: "#/$defs/positive"
+        maximum: 0.01
+        default: 1.0e-4
+      rail_grid_min_m:
+        type: number
+        minimum: -1
+        maximum: 1
+        default: -0.040
+      rail_grid_max_m:
+        type: number
+        minimum: -1
+        maximum: 1
+        default: 0.040
+      global_slip:
+        enum: [creepage, creepage_and_spin]
+        default: creepage
+      map:
+        type: object
+        additionalProperties: false
+        required: [zones]
+        description: wear map (default the paper's Table 1); wearlib checks zones for gaps and overlaps
+        properties:
+          name:
+            type: string
+          zones:
+            type: array
+            minItems: 1
+            items:
+              type: object
+              additionalProperties: false
+              required: [name, k, v_m_s, p_over_h]
+              properties:
+                name:
+                  type: string
+                k:
+                  $ref: "#/$defs/nonnegative"
+                v_m_s:
+                  type: string
+                  description: 'sliding-speed interval, e.g. "[0.2, 0.7]" or "(0.7, inf)"'
+                p_over_h:
+                  type: string
+                  description: 'pressure / hardness interval, e.g. "[0, 0.8)"'
 
   update:
     type: object

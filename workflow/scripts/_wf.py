@@ -6,7 +6,6 @@ and ends with ``run(snakemake, main)``.
 
 from __future__ import annotations
 
-import json
 import logging
 import os
 import shutil
@@ -18,9 +17,6 @@ from pathlib import Path
 from typing import Any
 
 from wearlib._io import atomic_output
-
-#: metrics.json statuses after which a cascade does not continue (wearlib.update writes them).
-CONTINUE_STATUS = "continue"
 
 
 def _logger(sm: Any) -> logging.Logger:
@@ -65,20 +61,18 @@ def run(sm: Any, main: Callable[[Any, logging.Logger], None]) -> None:
     log.info("done in %.2f s", time.perf_counter() - start)
 
 
-def previous_status(sm: Any) -> str | None:
-    """Status of the previous iteration's metrics.json (None for iteration 0, which has no predecessor)."""
-    if "previous_metrics" not in sm.input.keys():
-        return None
-    with open(sm.input.previous_metrics, encoding="utf-8") as f:
-        return str(json.load(f)["status"])
-
-
 def cascade_stopped(sm: Any, log: logging.Logger) -> bool:
-    """True if the previous iteration stopped the cascade (its status is not 'continue')."""
-    status = previous_status(sm)
-    if status is None or status == CONTINUE_STATUS:
+    """True if the previous iteration stopped the cascade (wearlib.update.is_stopped on its metrics.json);
+    iteration 0 has no predecessor and never stops."""
+    if "previous_metrics" not in sm.input.keys():
         return False
-    log.info("cascade stopped before this iteration (previous status: %s): carrying forward", status)
+    from wearlib.update import is_stopped, read_metrics
+
+    previous = read_metrics(sm.input.previous_metrics)
+    if not is_stopped(previous):
+        return False
+    log.info("cascade stopped before this iteration (previous status %s: %s): carrying forward",
+             previous["status"], previous.get("reason", ""))
     return True
 
 

@@ -13,7 +13,7 @@ def main(sm, log):
     else:
         track = Track.from_csv(source)
         log.info("track read from %s", source)
-    log.info("length %.1f m", float(track.s[-1] - track.s[0]))
+    log.info("length %.1f m, running time %.1f s", track.length, track.duration)
     track.to_csv(sm.output.track)
 
 
