@@ -1,0 +1,423 @@
+"""FASTSIM (Kalker 1982) on an elliptic contact, with the slip-speed strategies of the seed paper.
+
+Creepage definition (the exact statement docs/interfaces.md refers to)
+--------------------------------------------------------------------
+Contact frame: x along the rolling direction (the direction the contact point moves along the rail), y lateral
+in the contact plane, n the contact normal, (x, y, n) right-handed. ``xi``, ``eta`` (-) and ``phi`` (1/m) are
+the rigid slip of the **wheel relative to the rail** divided by the rolling speed V, so the rigid slip velocity
+of a wheel particle at (x, y) relative to the rail particle it touches is
+
+    V * s(x, y),   s = (xi - phi * y,  eta + phi * x),
+
+with phi the relative angular velocity about n divided by V (Kalker's linear-theory convention). Forces
+``Fx``, ``Fy`` and moment ``Mz`` (about n through the ellipse centre) are the tangential tractions of the
+rail **on the wheel**, integrated: they oppose the creepage, and at vanishing creepage they tend to Kalker's
+linear theory Fx = -G c^2 C11 xi, Fy = -G c^2 C22 eta - G c^3 C23 phi (c = sqrt(a b)).
+
+Grid (docs/interfaces.md)
+-------------------------
+ny strips along x, strip j (j = 0 at y = -b) centred at y_j = -b + (j + 1/2) dy, dy = 2 b / ny, half-length
+a_j = a sqrt(1 - (y_j/b)^2), nx cells of dx_j = 2 a_j / nx; cell i = 0 is at the leading edge x = +a_j and
+the particles travel towards -a_j. Tractions are computed at the cell boundaries (nodes x_k = a_j - k dx_j,
+p = 0 at the leading edge); a cell's traction is the mean of its two nodes, its pressure and rigid slip are
+taken at its centre. Traction bound g = mu * pz with the parabolic pressure of FASTSIM
+pz = 2N/(pi a b) (1 - x^2/a^2 - y^2/b^2) (``bound="parabolic"``, Kalker 1982) or the Hertz pressure
+pz = 3N/(2 pi a b) sqrt(1 - x^2/a^2 - y^2/b^2) (``bound="elliptic"``, the option CONTACT recommends); the cell
+field ``pz`` is the pressure of the chosen bound.
+
+Traction (all strategies)
+-------------------------
+Kalker's FASTSIM with the three flexibilities L1, L2, L3 (reference/geometry.md): the elastic displacement is
+u = L p per creepage part. Marching one step dx from node k-1 to node k (cell centre x_c):
+
+    p_H = p_{k-1} - dx * (xi / L1 - phi y / L3,  eta / L2 + phi x_c / L3)     (adhesion trial; exact for the
+                                                                                 linear slip over the step)
+    p_k = p_H                      if |p_H| <= g(x_k)     (adhesion)
+    p_k = g(x_k) p_H / |p_H|       otherwise              (slip: lambda = g / |p_H| < 1)
+
+This is the non-dimensional algorithm of the seed paper, eqs. (5)-(6), written in dimensional form (n_x, n_y,
+f_x, f_y scale xi/L1, eta/L2, phi/L3); the traction, hence Fx, Fy, Mz and the slip area, is the same for every
+slip-speed strategy. The strategies differ only in the slip velocity.
+
+Dimensional slip velocity (derivation in docs/slip_velocity.md)
+----------------------------------------------------------------
+The slip of a particle is w = V (s - du/dx) (steady rolling; u = elastic displacement difference). Over one
+step this is w = (V / dx) (u_k - u_H), u_H = u_{k-1} - dx s(x_c), the displacement an adhering particle would
+have: zero in adhesion, opposite to the traction in slip.
+
+- ``three`` (paper section 2, "independent scaling factors for nx', ny', x', y', fx', fy'"): each traction part
+  keeps its own flexibility, u_x = L1 p_x^xi + L3 p_x^phi, u_y = L2 p_y^eta + L3 p_y^phi. The traction bound
+  scales all parts of a node by the same lambda, so u_k = lambda u_H and
+      w = -V (1 - lambda) u_H / dx,   u_H = u_{k-1} - dx (xi - phi y, eta + phi x_c).
+  u is marched alongside p (no extra storage): the x part of u is weighted by L1 for what came from xi and by
+  L3 for what came from spin; likewise y with L2 and L3.
+- ``original``, ``linear``, ``squared``: one equivalent flexibility L_eq from the paper's eq. (8) (Kalker),
+  (9) (linear weights) or (10) (squared weights; Vollebregt and Voltr), and the magnitude from eq. (7):
+  |w| = V L_eq |w'| mu p0 / a with the non-dimensional slip w' of eq. (6); in dimensional form
+      w = -V L_eq (1 - lambda) p_H / dx          (direction: opposite to the traction, as in FASTSIM).
+  For a single creepage (pure xi, eta or phi) every L_eq equals L1, L2 or L3 and all four strategies give the
+  same w. For mixed creepage L_org >= L_lin and L_org >= L_sqr (Cauchy-Schwarz), so ``original`` gives the
+  largest slip speeds (the paper's finding).
+In full slip lambda -> 0 and w -> V s(x_c) + O(V L grad(mu pz)): the rigid slip.
+
+Kernel for other numba code: ``fastsim_patch_nb`` (preallocated (ny, nx) cell arrays); batched patches:
+``fastsim_batch`` (numba, ``parallel=True``, prange over patches).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit, prange
+
+from wearlib.contact.kalker import kalker_coefficients_nb
+
+__all__ = [
+    "FLEX_THREE",
+    "FLEX_ORIGINAL",
+    "FLEX_LINEAR",
+    "FLEX_SQUARED",
+    "BOUND_PARABOLIC",
+    "BOUND_ELLIPTIC",
+    "FLEXIBILITY_NAMES",
+    "BOUND_NAMES",
+    "flexibility_code",
+    "bound_code",
+    "equivalent_flexibility_nb",
+    "fastsim_patch_nb",
+    "fastsim_batch_nb",
+    "fastsim",
+    "fastsim_batch",
+    "FastsimResult",
+    "FastsimCells",
+]
+
+FLEX_THREE = 0
+FLEX_ORIGINAL = 1
+FLEX_LINEAR = 2
+FLEX_SQUARED = 3
+BOUND_PARABOLIC = 0
+BOUND_ELLIPTIC = 1
+
+FLEXIBILITY_NAMES = {"three": FLEX_THREE, "original": FLEX_ORIGINAL, "linear": FLEX_LINEAR,
+                     "squared": FLEX_SQUARED}
+BOUND_NAMES = {"parabolic": BOUND_PARABOLIC, "elliptic": BOUND_ELLIPTIC}
+
+
+def flexibility_code(name: str) -> int:
+    """Numba code of a slip-speed strategy name ("three", "original", "linear", "squared")."""
+    try:
+        return FLEXIBILITY_NAMES[name]
+    except (KeyError, TypeError):
+        raise ValueError(f"flexibility must be one of {sorted(FLEXIBILITY_NAMES)}, got {name!r}") from None
+
+
+def bound_code(name: str) -> int:
+    """Numba code of a traction bound name ("parabolic", "elliptic")."""
+    try:
+        return BOUND_NAMES[name]
+    except (KeyError, TypeError):
+        raise ValueError(f"bound must be one of {sorted(BOUND_NAMES)}, got {name!r}") from None
+
+
+@njit(cache=True)
+def equivalent_flexibility_nb(flex_code: int, xi: float, eta: float, phi: float, a: float, b: float,
+                              L1: float, L2: float, L3: float) -> float:
+    """Equivalent flexibility L_eq (m/Pa) of the seed paper: eq. (8) original (Kalker), eq. (9) linear weights,
+    eq. (10) squared weights (Vollebregt and Voltr). Returns L1 for zero creepage (no slip then anyway) and
+    for FLEX_THREE (unused there)."""
+    c = math.sqrt(a * b)
+    ax = abs(xi)
+    ay = abs(eta)
+    az = c * abs(phi)
+    if flex_code == FLEX_ORIGINAL:
+        den = math.sqrt(xi * xi + eta * eta + az * az)
+        if den > 0.0:
+            return (ax * L1 + ay * L2 + az * L3) / den  # paper eq. (8)
+    elif flex_code == FLEX_LINEAR:
+        den = ax + ay + az
+        if den > 0.0:
+            return (ax * L1 + ay * L2 + az * L3) / den  # paper eq. (9)
+    elif flex_code == FLEX_SQUARED:
+        den = xi * xi + eta * eta + az * az
+        if den > 0.0:
+            return (xi * xi * L1 + eta * eta * L2 + az * az * L3) / den  # paper eq. (10)
+    return L1
+
+
+@njit(cache=True)
+def _patch(a, b, xi, eta, phi, N, mu, G, C11, C22, C23, V, nx, ny, flex_code, bnd_code, store,
+           pz, px, py, wx, wy, w, slip):
+    """FASTSIM on one ellipse; writes the cell fields only if ``store``. Returns (Fx, Fy, Mz, adhesion)."""
+    if not (a > 0.0 and b > 0.0 and N > 0.0):
+        if store:
+            for j in range(ny):
+                for i in range(nx):
+                    pz[j, i] = 0.0
+                    px[j, i] = 0.0
+                    py[j, i] = 0.0
+                    wx[j, i] = 0.0
+                    wy[j, i] = 0.0
+                    w[j, i] = 0.0
+                    slip[j, i] = 0
+        return 0.0, 0.0, 0.0, 1.0
+    # flexibilities (Kalker 1982; reference/geometry.md)
+    L1 = 8.0 * a / (3.0 * C11 * G)
+    L2 = 8.0 * a / (3.0 * C22 * G)
+    L3 = math.pi * a * math.sqrt(a / b) / (4.0 * C23 * G)
+    Leq = equivalent_flexibility_nb(flex_code, xi, eta, phi, a, b, L1, L2, L3)
+    three = flex_code == FLEX_THREE
+    elliptic = bnd_code == BOUND_ELLIPTIC
+    if elliptic:
+        p0 = 3.0 * N / (2.0 * math.pi * a * b)  # Hertz pressure peak
+    else:
+        p0 = 2.0 * N / (math.pi * a * b)  # FASTSIM parabolic pressure peak (Kalker 1982)
+    kx = xi / L1
+    ky = eta / L2
+    kphi = phi / L3
+    dy = 2.0 * b / ny
+    inv_a2 = 1.0 / (a * a)
+    Fx = 0.0
+    Fy = 0.0
+    Mz = 0.0
+    area = 0.0
+    area_adh = 0.0
+    for j in range(ny):
+        y = -b + (j + 0.5) * dy
+        aj = a * math.sqrt(1.0 - (y / b) ** 2)
+        dx = 2.0 * aj / nx
+        dA = dx * dy
+        aj2 = aj * aj
+        # rigid slip / L, x part constant along the strip
+        kxs = kx - kphi * y
+        sx = xi - phi * y
+        pxp = 0.0  # traction at the previous cell centre (leading edge: 0)
+        pyp = 0.0
+        uxp = 0.0  # elastic displacement at the previous cell centre (three flexibilities)
+        uyp = 0.0
+        xp = aj  # previous point: the leading edge
+        for i in range(nx):
+            xc = aj - (i + 0.5) * dx  # cell centre
+            step = xp - xc  # dx/2 for the first cell, dx after
+            xm = 0.5 * (xp + xc)  # step midpoint: exact increment for the linear rigid slip
+            pHx = pxp - step * kxs
+            pHy = pyp - step * (ky + kphi * xm)
+            rc = (aj2 - xc * xc) * inv_a2
+            pzc = p0 * (math.sqrt(rc) if elliptic else rc)
+            g = mu * pzc  # traction bound at the cell centre
+            pH = math.sqrt(pHx * pHx + pHy * pHy)
+            if pH > g:
+                lam = g / pH if pH > 0.0 else 0.0
+                slipping = True
+            else:
+                lam = 1.0
+                slipping = False
+            pxk = lam * pHx
+            pyk = lam * pHy
+            Fx += pxk * dA
+            Fy += pyk * dA
+            Mz += (xc * pyk - y * pxk) * dA
+            area += dA
+            if three:
+                uHx = uxp - step * sx
+                uHy = uyp - step * (eta + phi * xm)
+                uxp = lam * uHx
+                uyp = lam * uHy
+            if slipping:
+                if three:
+                    f = -V * (1.0 - lam) / step
+                    cwx = f * uHx
+                    cwy = f * uHy
+                else:
+                    f = -V * Leq * (1.0 - lam) / step
+                    cwx = f * pHx
+                    cwy = f * pHy
+            else:
+                cwx = 0.0
+                cwy = 0.0
+                area_adh += dA
+            if store:
+                pz[j, i] = pzc
+                px[j, i] = pxk
+                py[j, i] = pyk
+                wx[j, i] = cwx
+                wy[j, i] = cwy
+                w[j, i] = math.sqrt(cwx * cwx + cwy * cwy)
+                slip[j, i] = 1 if slipping else 0
+            pxp = pxk
+            pyp = pyk
+            xp = xc
+    return Fx, Fy, Mz, area_adh / area
+
+
+@njit(cache=True)
+def fastsim_patch_nb(a, b, xi, eta, phi, N, mu, G, C11, C22, C23, V, nx, ny, flex_code, bound_code,
+                     pz, px, py, wx, wy, w, slip):
+    """FASTSIM on one patch for other numba code (the local wear calls it).
+
+    Semi-axes a (rolling), b (m); creepages xi, eta (-), spin phi (1/m) as in the module docstring; N (N),
+    mu, G (Pa), Kalker coefficients C11, C22, C23 (from ``kalker_coefficients_nb(a/b, nu)``), rolling speed V
+    (m/s), grid nx, ny, codes FLEX_* and BOUND_*. Output arrays, preallocated (ny, nx) float64 (``slip``
+    uint8): pz, px, py (Pa), wx, wy, w (slip velocity of the wheel relative to the rail, m/s), slip
+    (1 = slip). Cell sizes: dy = 2b/ny, dx_j = 2 a_j/nx (module docstring). Returns (Fx, Fy, Mz,
+    adhesion_fraction); N <= 0 gives zeros and adhesion fraction 1."""
+    return _patch(a, b, xi, eta, phi, N, mu, G, C11, C22, C23, V, nx, ny, flex_code, bound_code, True,
+                  pz, px, py, wx, wy, w, slip)
+
+
+@njit(cache=True, parallel=True)
+def fastsim_batch_nb(a, b, xi, eta, phi, N, mu, V, G, nu, nx, ny, flex_code, bnd_code,
+                     Fx, Fy, Mz, adhesion):
+    """FASTSIM over 1-D arrays of patches (parallel over patches); results into Fx, Fy, Mz, adhesion."""
+    m = a.size
+    d2 = np.zeros((1, 1))
+    d8 = np.zeros((1, 1), dtype=np.uint8)
+    for k in prange(m):
+        g = a[k] / b[k] if (a[k] > 0.0 and b[k] > 0.0) else 1.0
+        c11, c22, c23, _ = kalker_coefficients_nb(g, nu)
+        fx, fy, mz, ad = _patch(a[k], b[k], xi[k], eta[k], phi[k], N[k], mu[k], G, c11, c22, c23, V[k],
+                                nx, ny, flex_code, bnd_code, False, d2, d2, d2, d2, d2, d2, d8)
+        Fx[k] = fx
+        Fy[k] = fy
+        Mz[k] = mz
+        adhesion[k] = ad
+
+
+class FastsimCells(NamedTuple):
+    """Cell fields of one patch, arrays (ny, nx) unless stated: cell-centre coordinates x, y (m), cell sizes
+    dx (ny,) and dy (scalar) (m), pressure pz, tractions px, py (Pa), slip velocity wx, wy, w (m/s), slip flag
+    (bool)."""
+
+    x: np.ndarray
+    y: np.ndarray
+    dx: np.ndarray
+    dy: float
+    pz: np.ndarray
+    px: np.ndarray
+    py: np.ndarray
+    wx: np.ndarray
+    wy: np.ndarray
+    w: np.ndarray
+    slip: np.ndarray
+
+
+class FastsimResult(NamedTuple):
+    """Per-patch FASTSIM result: Fx, Fy (N), Mz (N m), adhesion_fraction (-), cells (FastsimCells or None)."""
+
+    Fx: float
+    Fy: float
+    Mz: float
+    adhesion_fraction: float
+    cells: FastsimCells | None
+
+
+def _check_scalar(name: str, value, *, positive: bool = False, nonneg: bool = False) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"fastsim: {name} must be a number, got {value!r}") from None
+    if not math.isfinite(v):
+        raise ValueError(f"fastsim: {name} must be finite, got {value!r}")
+    if positive and not v > 0.0:
+        raise ValueError(f"fastsim: {name} must be > 0, got {value!r}")
+    if nonneg and not v >= 0.0:
+        raise ValueError(f"fastsim: {name} must be >= 0, got {value!r}")
+    return v
+
+
+def _check_grid(nx, ny) -> tuple[int, int]:
+    for name, n in (("nx", nx), ("ny", ny)):
+        if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or n < 1:
+            raise ValueError(f"fastsim: {name} must be an integer >= 1, got {n!r}")
+    return int(nx), int(ny)
+
+
+def _check_nu(nu) -> float:
+    v = _check_scalar("nu", nu)
+    if not 0.0 <= v < 0.5:
+        raise ValueError(f"fastsim: nu (Poisson ratio) must be in [0, 0.5), got {nu!r}")
+    return v
+
+
+def fastsim(a, b, xi, eta, phi, N, mu, G, nu, *, nx: int = 20, ny: int = 20, flexibility: str = "three",
+            bound: str = "parabolic", V: float = 1.0, return_cells: bool = False) -> FastsimResult:
+    """FASTSIM on one elliptic patch: semi-axes a (rolling), b (m), creepages xi, eta (-), spin phi (1/m) (see
+    the module docstring for the definition), normal force N (N), friction coefficient mu, shear modulus G
+    (Pa), Poisson ratio nu, grid nx x ny, slip-speed strategy ``flexibility`` ("three", "original", "linear",
+    "squared"), traction ``bound`` ("parabolic", "elliptic"), rolling speed V (m/s, scales the slip
+    velocities). Returns FastsimResult(Fx, Fy, Mz, adhesion_fraction, cells) with forces on the wheel."""
+    fc = flexibility_code(flexibility)
+    bc = bound_code(bound)
+    nx, ny = _check_grid(nx, ny)
+    a = _check_scalar("a", a, positive=True)
+    b = _check_scalar("b", b, positive=True)
+    xi = _check_scalar("xi", xi)
+    eta = _check_scalar("eta", eta)
+    phi = _check_scalar("phi", phi)
+    N = _check_scalar("N", N, nonneg=True)
+    mu = _check_scalar("mu", mu, nonneg=True)
+    G = _check_scalar("G", G, positive=True)
+    nu = _check_nu(nu)
+    V = _check_scalar("V", V, nonneg=True)
+    c11, c22, c23, _ = kalker_coefficients_nb(a / b, nu)
+    pz = np.empty((ny, nx))
+    px = np.empty((ny, nx))
+    py = np.empty((ny, nx))
+    wx = np.empty((ny, nx))
+    wy = np.empty((ny, nx))
+    w = np.empty((ny, nx))
+    slip = np.empty((ny, nx), dtype=np.uint8)
+    Fx, Fy, Mz, adh = fastsim_patch_nb(a, b, xi, eta, phi, N, mu, G, c11, c22, c23, V, nx, ny, fc, bc,
+                                       pz, px, py, wx, wy, w, slip)
+    cells = None
+    if return_cells:
+        dy = 2.0 * b / ny
+        yc = -b + (np.arange(ny) + 0.5) * dy
+        aj = a * np.sqrt(1.0 - (yc / b) ** 2)
+        dx = 2.0 * aj / nx
+        x = aj[:, None] - (np.arange(nx)[None, :] + 0.5) * dx[:, None]
+        y = np.broadcast_to(yc[:, None], (ny, nx)).copy()
+        cells = FastsimCells(x, y, dx, dy, pz, px, py, wx, wy, w, slip.astype(bool))
+    return FastsimResult(float(Fx), float(Fy), float(Mz), float(adh), cells)
+
+
+def fastsim_batch(a, b, xi, eta, phi, N, mu, V, *, G: float, nu: float, nx: int = 20, ny: int = 20,
+                  flexibility: str = "three", bound: str = "parabolic") -> dict[str, np.ndarray]:
+    """FASTSIM over 1-D arrays of patches (length M; scalars broadcast), numba-parallel over patches.
+
+    Returns dict(Fx, Fy, Mz, adhesion_fraction) of float arrays (M,). Patches with N <= 0 give zero forces.
+    Input is checked before any work: a, b > 0 where N > 0, finite creepages, mu >= 0, V >= 0."""
+    fc = flexibility_code(flexibility)
+    bc = bound_code(bound)
+    nx, ny = _check_grid(nx, ny)
+    G = _check_scalar("G", G, positive=True)
+    nu = _check_nu(nu)
+    arrs = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a, b, xi, eta, phi, N, mu, V)))
+    names = ("a", "b", "xi", "eta", "phi", "N", "mu", "V")
+    if arrs[0].ndim > 1:
+        raise ValueError(f"fastsim_batch: inputs must be 1-D arrays (or scalars), got shape {arrs[0].shape}")
+    arrs = [np.ascontiguousarray(np.atleast_1d(v), dtype=float) for v in arrs]
+    for name, v in zip(names, arrs):
+        if not np.all(np.isfinite(v)):
+            i = int(np.argmax(~np.isfinite(v)))
+            raise ValueError(f"fastsim_batch: {name}[{i}] must be finite, got {v[i]!r}")
+    a_, b_, xi_, eta_, phi_, N_, mu_, V_ = arrs
+    loaded = N_ > 0.0
+    for name, v in (("a", a_), ("b", b_)):
+        bad = loaded & ~(v > 0.0)
+        if np.any(bad):
+            i = int(np.argmax(bad))
+            raise ValueError(f"fastsim_batch: {name}[{i}] must be > 0 where N > 0, got {v[i]!r}")
+    for name, v in (("mu", mu_), ("V", V_)):
+        if np.any(v < 0.0):
+            i = int(np.argmax(v < 0.0))
+            raise ValueError(f"fastsim_batch: {name}[{i}] must be >= 0, got {v[i]!r}")
+    m = a_.size
+    Fx = np.empty(m)
+    Fy = np.empty(m)
+    Mz = np.empty(m)
+    adh = np.empty(m)
+    fastsim_batch_nb(a_, b_, xi_, eta_, phi_, N_, mu_, V_, G, nu, nx, ny, fc, bc, Fx, Fy, Mz, adh)
+    return {"Fx": Fx, "Fy": Fy, "Mz": Mz, "adhesion_fraction": adh}
