@@ -18,8 +18,9 @@ vehicle: config/vehicles/aln663.yaml
 profiles:
   wheel: S1002
   rail: UIC60
-  # Slope at which the points of a rail *file* are stored (0 = as drawn; the Manchester file: 0.025).
-  rail_file_inclination: 0.0
+  # Slope at which the points of a rail *file* are stored: null = as the file says (wearlib files carry it;
+  # otherwise as drawn); the Manchester file MBench_UIC60_v3.prr needs 0.025.
+  rail_file_inclination: null
 
 # Contact geometry (wearlib.contact.geometry.contact_table): rails inclined 1:40, standard gauge.
 contact:

@@ -49,7 +49,8 @@ def _env() -> dict[str, str]:
 
 
 def snakemake_cmd(*args: str, configfiles: tuple[str, ...] = ("tests/workflow/config.yaml",)) -> list[str]:
-    return [sys.executable, "-m", "snakemake", "--cores", "2", "--configfile", *configfiles, *args]
+    # Targets and options first: --configfile takes every following word up to the next option.
+    return [sys.executable, "-m", "snakemake", *args, "--cores", "2", "--configfile", *configfiles]
 
 
 def run_snakemake(cwd: Path, *args: str, check: bool = True, **kw) -> subprocess.CompletedProcess:

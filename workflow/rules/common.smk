@@ -87,6 +87,16 @@ def previous_iteration(wildcards, name: str | None = None) -> dict:
     return files
 
 
+def profile_source_files() -> dict:
+    """The profile files the config names (none for the generated S1002 / UIC60), as inputs of `profiles`."""
+    files = {}
+    if config["profiles"]["wheel"].upper() != "S1002":
+        files["wheel_file"] = config["profiles"]["wheel"]
+    if config["profiles"]["rail"].upper() != "UIC60":
+        files["rail_file"] = config["profiles"]["rail"]
+    return files
+
+
 def log_of(rule: str, *parts: str) -> str:
     return f"{LOGS}/{rule}/" + "/".join(parts) + ".log"
 

@@ -3,6 +3,8 @@
 
 rule track:
     """The mission as a CSV: the paper's reference track, or the user's track CSV validated and rewritten."""
+    input:
+        **({} if config["track"]["source"] == "reference" else {"source": config["track"]["source"]}),
     output:
         track=f"{RESULTS}/track.csv",
     params:
@@ -20,6 +22,8 @@ rule track:
 
 rule profiles:
     """The initial wheel and rail profiles: generated (S1002, UIC60) or read from the files config names."""
+    input:
+        **profile_source_files(),
     output:
         wheel=f"{INITIAL}/wheel.csv",
         rail=f"{INITIAL}/rail.csv",

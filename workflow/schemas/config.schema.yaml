@@ -56,10 +56,11 @@ properties:
         default: UIC60
         description: '"UIC60" (generated) or a rail profile file (.csv, .prr)'
       rail_file_inclination:
-        $ref: "#/$defs/nonnegative"
+        type: [number, "null"]
+        minimum: 0
         maximum: 0.1
-        default: 0.0
-        description: slope at which a rail file's points are stored (0 = as drawn)
+        default: null
+        description: slope at which a rail file's points are stored (null = as the file says, else as drawn)
 
   contact:
     type: object

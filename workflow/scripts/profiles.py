@@ -11,18 +11,15 @@ def main(sm, log):
         wheel = s1002()
         log.info("wheel: analytic S1002 (EN 13715)")
     else:
-        wheel = read_profile(cfg["wheel"])
+        wheel = read_profile(cfg["wheel"], kind="wheel")
         log.info("wheel: read from %s", cfg["wheel"])
     if cfg["rail"].upper() == "UIC60":
         rail = uic60()
         log.info("rail: analytic UIC60 (60E1), as drawn")
     else:
-        rail = read_profile(cfg["rail"], inclination=cfg["rail_file_inclination"]).deinclined()
-        log.info("rail: read from %s (stored inclination %g), de-inclined", cfg["rail"],
+        rail = read_profile(cfg["rail"], kind="rail", inclination=cfg["rail_file_inclination"]).deinclined()
+        log.info("rail: read from %s (stored inclination %s), de-inclined", cfg["rail"],
                  cfg["rail_file_inclination"])
-    if not wheel.is_wheel or rail.is_wheel:
-        raise ValueError(f"config 'profiles': expected a wheel and a rail profile, got kinds "
-                         f"{wheel.kind!r} ({cfg['wheel']}) and {rail.kind!r} ({cfg['rail']})")
     write_profile(wheel, sm.output.wheel)
     write_profile(rail, sm.output.rail)
 
