@@ -341,3 +341,32 @@ def test_bad_csv(tmp_path, body, pattern):
 def test_missing_csv(tmp_path):
     with pytest.raises(TrackError, match="not found"):
         Track.from_csv(tmp_path / "none.csv")
+
+
+# ---------------------------------------------------------------- numba access for the dynamics
+
+
+def test_numba_kernel_matches_track_at(ref):
+    from wearlib.track.kernels import track_arrays, track_at_nb
+
+    arrays = track_arrays(ref)
+    rng = np.random.default_rng(5)
+    xs = np.concatenate([rng.uniform(0.0, ref.end, 300), ref.s[1:-1:7]])
+    k, h, v = ref.at(xs)
+    acc = ref.acceleration_at(xs)
+    for i, x in enumerate(xs):
+        kk, hh, vv, dk, dh, a = track_at_nb(x, arrays["s"], arrays["curvature"], arrays["cant"], arrays["speed_sq"])
+        assert kk == pytest.approx(k[i], rel=1e-12, abs=1e-15)
+        assert hh == pytest.approx(h[i], rel=1e-12, abs=1e-15)
+        assert vv == pytest.approx(v[i], rel=1e-12)
+        assert a == pytest.approx(acc[i], rel=1e-9, abs=1e-12)
+    # slopes by finite differences inside a transition of the R = 200 m curve (160 m, 160 mm, 1/200 m)
+    row = ref.curves().iloc[0]
+    x = row.start_m + 40.0
+    _, _, _, dk, dh, a = track_at_nb(x, arrays["s"], arrays["curvature"], arrays["cant"], arrays["speed_sq"])
+    assert dk == pytest.approx((1 / 200.0) / 160.0, rel=1e-9)
+    assert dh == pytest.approx(0.160 / 160.0, rel=1e-9)
+    assert a == 0.0
+    # off the ends: end values held, slopes 0
+    out = track_at_nb(-5.0, arrays["s"], arrays["curvature"], arrays["cant"], arrays["speed_sq"])
+    assert out[2] == pytest.approx(ref.speed[0]) and out[3:] == (0.0, 0.0, 0.0)
