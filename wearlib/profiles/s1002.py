@@ -94,11 +94,13 @@ def s1002(n_points: int = 2601, y_min: float = S_BACK * 1e-3, y_max: float = S_F
     # error ~ jump in z'' x h^2): the boundary itself plus points graded from h/16 to h/2 on each side.
     # Not at S = -26 and -35, where the formulas have tiny steps in F (< 1.2e-4 mm): refining there would
     # turn the step into a curvature spike.
-    extra = [y]
+    grade = h * np.array([-0.5, -0.25, -0.125, -0.0625, 0.0, 0.0625, 0.125, 0.25, 0.5])
     for b in CURVATURE_BREAKS_MM * 1e-3:
         if y[0] + h < b < y[-1] - h:
-            extra.append(b + h * np.array([-0.5, -0.25, -0.125, -0.0625, 0.0, 0.0625, 0.125, 0.25, 0.5]))
-    y = np.unique(np.concatenate(extra))
+            y = np.concatenate([y[np.abs(y - b) > 0.5 * h], b + grade])
+    y = np.sort(y)
     keep = np.concatenate([[True], np.diff(y) > h * 0.03])
-    y = y[keep]
+    # round to 1e-12 m so that the sample positions print as short decimals in mm (the breakpoints have
+    # 9 decimals in mm); the profile values are evaluated at the rounded positions
+    y = np.unique(np.round(y[keep] * 1e12) / 1e12)
     return Profile(y, s1002_z(y), "wheel", name="S1002")
