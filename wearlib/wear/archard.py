@@ -1,0 +1,233 @@
+"""``compute_wear``: Archard wear of a contact time series with one strategy, accumulated on the profile.
+
+Bookkeeping (the same for every strategy; derivation in docs/wear.md):
+
+- A patch sample lasts ``dt``. Over it the wheel turns ``n = V dt / (2 pi r)`` times and each material point
+  of the wheel at a given lateral position passes through the patch n times. The depth per revolution of the
+  seed paper's eqs. (2) and (4) times n is the depth over the sample; equivalently the Archard volume over
+  the sample (rate times dt) divided by the circumference 2 pi r is the worn cross-section area, spread over
+  the patch width. The code uses the second form (no division by V, so V = 0 is harmless).
+- Wheel grid: profile lateral coordinate y (EN 13715, m). A patch-lateral coordinate y_p (in the contact
+  plane, towards the field side) lies at profile position ``y_wheel + y_p cos(delta)``.
+- ``depth`` is the depth normal to the profile (what the profile update removes along the normal);
+  ``depth_radial = depth / cos(delta)`` (the seed paper's eq. (2) quantity) is the depth along the profile's
+  z axis. ``sum(depth_radial) * grid_step`` equals ``area`` to rounding.
+- Rail grid: rail profile lateral coordinate (m), rail depth = rail volume per unit track length, the track
+  length being the mission's ``sum(V dt)`` over distinct sample times, spread the same way.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from wearlib.contacts import ContactsError, read_contacts, validate_contacts
+from wearlib.wear.accumulate import grid_for_range
+from wearlib.wear.config import WearConfig, wear_config
+
+__all__ = ["STRATEGIES", "LOCAL_FLEXIBILITY", "WearError", "WearResult", "compute_wear", "wheel_name"]
+
+STRATEGIES: tuple[str, ...] = ("global", "local-three", "local-original", "local-linear", "local-squared")
+#: Local strategy -> FASTSIM slip-speed (flexibility) strategy name.
+LOCAL_FLEXIBILITY: dict[str, str] = {
+    "local-three": "three",
+    "local-original": "original",
+    "local-linear": "linear",
+    "local-squared": "squared",
+}
+
+
+class WearError(ValueError):
+    """Wear cannot be computed from these inputs (unknown strategy, patch outside the profile, ...)."""
+
+
+def wheel_name(wheelset: int, side: str) -> str:
+    """Column name of a wheel: ``ws1_left``, ``ws2_right``, ..."""
+    return f"ws{int(wheelset)}_{side}"
+
+
+@dataclass
+class WearResult:
+    """Mission wear of one strategy. SI throughout; the depth columns are per wheel (``ws1_left``, ...).
+
+    - ``grid`` (m): wheel profile lateral coordinate of the depth rows.
+    - ``depth`` (m): depth normal to the wheel profile, one column per wheel.
+    - ``depth_radial`` (m): the same wear as depth along the profile's z axis (= depth / cos(delta) patchwise).
+    - ``volume`` (m^3): wheel-share wear volume per wheel.
+    - ``area`` (m^2): worn cross-section area per wheel = sum over samples of (wheel volume / (2 pi r));
+      for a constant rolling radius exactly volume / circumference; equals ``depth_radial.sum() * step``.
+    - ``total_volume`` (m^3): Archard volume per wheel before the wheel/rail split (wheel + rail).
+    - ``zone_share``: fraction of the total wheel-share volume per wear zone; ``zone_volume`` per wheel and
+      zone (m^3).
+    - ``rail_grid`` (m), ``rail_depth``, ``rail_depth_radial`` (m, per rail ``left``/``right``): rail wear per
+      unit track length (mean over the mission's track), ``rail_volume`` (m^3 per rail), ``track_length`` (m).
+    - ``sample_volume`` (m^3): wheel-share volume of every row of ``contacts`` (in the validated row order).
+    - ``sample_zone``: global strategy: zone index per row (-1 for no wear); local: -1.
+    - ``seconds``: wall time of compute_wear.
+    """
+
+    strategy: str
+    grid: np.ndarray
+    depth: pd.DataFrame
+    depth_radial: pd.DataFrame
+    volume: pd.Series
+    area: pd.Series
+    total_volume: pd.Series
+    zone_share: pd.Series
+    zone_volume: pd.DataFrame
+    rail_grid: np.ndarray
+    rail_depth: pd.DataFrame
+    rail_depth_radial: pd.DataFrame
+    rail_volume: pd.Series
+    track_length: float
+    sample_volume: np.ndarray
+    sample_zone: np.ndarray
+    seconds: float
+    config: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def wheels(self) -> list[str]:
+        return list(self.depth.columns)
+
+    @property
+    def grid_step(self) -> float:
+        return float(self.grid[1] - self.grid[0])
+
+
+def _contacts_frame(contacts: pd.DataFrame | str | os.PathLike[str]) -> pd.DataFrame:
+    if isinstance(contacts, str | os.PathLike):
+        return read_contacts(Path(contacts))
+    return validate_contacts(contacts, "compute_wear(contacts)")
+
+
+def _wheel_range(wheel_profile: Any) -> tuple[float, float]:
+    kind = getattr(wheel_profile, "kind", "wheel")
+    if kind != "wheel":
+        raise WearError(f"compute_wear: wheel_profile has kind {kind!r}; expected a wheel profile")
+    y = np.asarray(getattr(wheel_profile, "y", wheel_profile), dtype=np.float64)
+    if y.ndim != 1 or y.size < 2 or not np.all(np.isfinite(y)):
+        raise WearError("compute_wear: wheel_profile must be a Profile (or an array of its y, m) with finite values")
+    return float(y.min()), float(y.max())
+
+
+def _check_span(df: pd.DataFrame, column: str, lo: float, hi: float, body: str, hint: str) -> None:
+    """Every patch's lateral extent (centre +- b cos(delta)) must lie within [lo, hi] (m)."""
+    half = df["b"].to_numpy() * np.cos(df["delta"].to_numpy())
+    centre = df[column].to_numpy()
+    bad = (centre - half < lo) | (centre + half > hi)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        row = df.iloc[i]
+        raise WearError(
+            f"compute_wear: contacts row {i} (t = {row['t']:g} s, wheelset {row['wheelset']}, {row['side']}, "
+            f"patch {row['patch']}): the patch spans {column} = {1e3 * (centre[i] - half[i]):.3f} ... "
+            f"{1e3 * (centre[i] + half[i]):.3f} mm, outside the {body} grid {1e3 * lo:.3f} ... {1e3 * hi:.3f} mm; "
+            f"{hint} ({int(bad.sum())} rows affected)"
+        )
+
+
+def _track_length(df: pd.DataFrame) -> float:
+    """Mission track length: sum of V dt over the distinct sample times."""
+    first = df.drop_duplicates("t")
+    return float((first["V"] * first["dt"]).sum())
+
+
+def compute_wear(
+    contacts: pd.DataFrame | str | os.PathLike[str],
+    strategy: str,
+    wheel_profile: Any,
+    config: Mapping[str, Any] | WearConfig | None = None,
+) -> WearResult:
+    """Archard wear of every wheel over a contact time series with ``strategy`` (one of ``STRATEGIES``).
+
+    ``contacts``: a DataFrame with the contacts.parquet columns, or a path to such a file (read and validated
+    by wearlib.contacts). ``wheel_profile``: the wheel's Profile (its lateral range sets the grid).
+    ``config``: the ``wear`` section (None = ``DEFAULT_WEAR_CONFIG``). Inputs are validated before any work.
+    """
+    t0 = time.perf_counter()
+    if strategy not in STRATEGIES:
+        raise WearError(f"compute_wear: unknown strategy {strategy!r}; expected one of {list(STRATEGIES)}")
+    cfg = wear_config(config)
+    try:
+        df = _contacts_frame(contacts)
+    except ContactsError:
+        raise
+    y_min, y_max = _wheel_range(wheel_profile)
+    step = cfg["grid_step_m"]
+    grid = grid_for_range(y_min, y_max, step)
+    rail_grid = grid_for_range(cfg["rail_grid_min_m"], cfg["rail_grid_max_m"], step)
+    _check_span(df, "y_wheel", grid[0] - 0.5 * step, grid[-1] + 0.5 * step, "wheel profile",
+                "expected contact points on the wheel profile in its own coordinates (m)")  # fmt: skip
+    _check_span(df, "y_rail", rail_grid[0] - 0.5 * step, rail_grid[-1] + 0.5 * step, "rail",
+                "widen wear.rail_grid_min_m / rail_grid_max_m or check y_rail (m)")  # fmt: skip
+
+    # Wheels in a fixed order (wheelset, then left before right); rows grouped per wheel, in row order.
+    side_code = (df["side"].to_numpy() == "right").astype(np.int64)
+    key = df["wheelset"].to_numpy().astype(np.int64) * 2 + side_code
+    keys = np.unique(key)
+    wheel_index = np.searchsorted(keys, key)
+    order = np.argsort(wheel_index, kind="stable").astype(np.int64)
+    starts = np.searchsorted(wheel_index[order], np.arange(keys.size + 1)).astype(np.int64)
+    names = [wheel_name(k // 2, "right" if k % 2 else "left") for k in keys]
+    rail_of_wheel = keys % 2  # 0 left rail, 1 right rail
+
+    track_length = _track_length(df)
+    inv_length = 1.0 / track_length if track_length > 0.0 else 0.0
+    wmap = cfg.wear_map
+    col = {c: np.ascontiguousarray(df[c].to_numpy(dtype=np.float64)) for c in
+           ("V", "dt", "xi", "eta", "phi", "N", "a", "b", "r", "delta", "y_wheel", "y_rail")}  # fmt: skip
+    common = (
+        order, starts, col["V"], col["dt"], col["xi"], col["eta"], col["phi"], col["N"], col["a"], col["b"],
+        col["r"], col["delta"], col["y_wheel"], col["y_rail"], cfg["hardness_pa"], cfg["wheel_share"],
+    )  # fmt: skip
+    grids = (float(grid[0]), step, grid.size, float(rail_grid[0]), step, rail_grid.size, inv_length)
+    if strategy == "global":
+        from wearlib.wear.global_wear import global_wear_nb
+
+        out = global_wear_nb(*common, cfg["global_slip"] == "creepage_and_spin", wmap.k, wmap.bounds,
+                             wmap.closed, *grids)  # fmt: skip
+    else:
+        from wearlib.wear.local_wear import local_wear
+
+        out = local_wear(common, grids, wmap, cfg, LOCAL_FLEXIBILITY[strategy])
+    wheel_n, wheel_r, rail_n_w, rail_r_w, zone_vol, total_vol, sample_vol, sample_zone = out
+
+    rail_n = np.zeros((2, rail_grid.size))
+    rail_r = np.zeros((2, rail_grid.size))
+    for w in range(keys.size):  # fixed order: deterministic sums
+        rail_n[rail_of_wheel[w]] += rail_n_w[w]
+        rail_r[rail_of_wheel[w]] += rail_r_w[w]
+    wheel_volume = zone_vol.sum(axis=1)
+    rail_total = np.array([(total_vol - wheel_volume)[rail_of_wheel == s].sum() for s in (0, 1)])
+    area = wheel_r.sum(axis=1) * step
+    zone_total = zone_vol.sum(axis=0)
+    all_volume = zone_total.sum()
+    zone_share = zone_total / all_volume if all_volume > 0 else np.zeros_like(zone_total)
+    index = pd.Index(names, name="wheel")
+    return WearResult(
+        strategy=strategy,
+        grid=grid,
+        depth=pd.DataFrame(wheel_n.T, columns=names),
+        depth_radial=pd.DataFrame(wheel_r.T, columns=names),
+        volume=pd.Series(wheel_volume, index=index, name="volume_m3"),
+        area=pd.Series(area, index=index, name="area_m2"),
+        total_volume=pd.Series(total_vol, index=index, name="total_volume_m3"),
+        zone_share=pd.Series(zone_share, index=pd.Index(wmap.names, name="zone"), name="share"),
+        zone_volume=pd.DataFrame(zone_vol, index=index, columns=wmap.names),
+        rail_grid=rail_grid,
+        rail_depth=pd.DataFrame(rail_n.T, columns=["left", "right"]),
+        rail_depth_radial=pd.DataFrame(rail_r.T, columns=["left", "right"]),
+        rail_volume=pd.Series(rail_total, index=pd.Index(["left", "right"], name="rail"), name="volume_m3"),
+        track_length=track_length,
+        sample_volume=sample_vol,
+        sample_zone=sample_zone,
+        seconds=time.perf_counter() - t0,
+        config=cfg.as_dict(),
+    )

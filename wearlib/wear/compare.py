@@ -1,0 +1,186 @@
+"""The seed paper's experiment: every wear strategy on the same contact series (its Figures 2 and 3).
+
+``compare_strategies`` runs the strategies on identical inputs and returns the depth of one wheel (default the
+leading wheelset's left wheel) per strategy, the table of worn area and volume per strategy relative to
+``local-three`` with the wall time of each, and the table of the global method's per-sample wear peaks
+(``global_peaks``): samples whose wear exceeds ``factor`` times its running median, with the number of contact
+patches at that sample (the paper, section 3: the peaks appear where the patch count changes) and whether
+the local method peaks there as well.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from wearlib._io import atomic_output
+from wearlib.contacts import read_contacts, validate_contacts
+from wearlib.wear.archard import STRATEGIES, WearError, WearResult, compute_wear, wheel_name
+from wearlib.wear.config import WearConfig, wear_config
+
+__all__ = ["Comparison", "compare_strategies", "global_peaks", "write_comparison"]
+
+
+@dataclass
+class Comparison:
+    """Result of ``compare_strategies`` (SI; the ``*_mm`` columns are for reading)."""
+
+    wheel: str
+    results: dict[str, WearResult]
+    depth: pd.DataFrame  # y_m, y_mm, then one column per strategy: normal depth of ``wheel`` (m)
+    areas: pd.DataFrame  # index strategy: area_m2, volume_m3, area_relative, volume_relative, seconds
+    peaks: pd.DataFrame  # see global_peaks
+    reference: str
+
+    @property
+    def grid(self) -> np.ndarray:
+        return self.depth["y_m"].to_numpy()
+
+
+def _per_wheel_time(contacts: pd.DataFrame, sample_volume: np.ndarray) -> pd.DataFrame:
+    frame = pd.DataFrame(
+        {
+            "wheel": [wheel_name(ws, sd) for ws, sd in zip(contacts["wheelset"], contacts["side"])],
+            "t": contacts["t"].to_numpy(),
+            "s": contacts["s"].to_numpy(),
+            "volume": sample_volume,
+        }
+    )
+    grouped = frame.groupby(["wheel", "t"], sort=True)
+    return grouped.agg(s=("s", "first"), volume=("volume", "sum"), n_patches=("volume", "size")).reset_index()
+
+
+def global_peaks(
+    contacts: pd.DataFrame,
+    global_result: WearResult,
+    local_result: WearResult,
+    *,
+    factor: float = 5.0,
+    window: int = 51,
+) -> pd.DataFrame:
+    """Samples where the global method's wear exceeds ``factor`` x its running median, per wheel.
+
+    Per wheel and time sample the wheel-share volume is summed over the patches; the running median is
+    centred over ``window`` samples. Columns: wheel, t, s, n_patches, patches_changed (the patch count differs
+    from the previous or the next sample of that wheel), global_m3, global_median_m3, global_ratio, local_m3,
+    local_median_m3, local_ratio, local_peak (local ratio > factor as well). ``contacts`` must be the
+    validated series both results were computed from (same rows).
+    """
+    if window < 1 or window % 2 == 0:
+        raise ValueError(f"global_peaks: window = {window!r}; expected an odd number of samples >= 1")
+    n = len(contacts)
+    if global_result.sample_volume.size != n or local_result.sample_volume.size != n:
+        raise WearError("global_peaks: the results were not computed from these contacts (row counts differ)")
+    g = _per_wheel_time(contacts, global_result.sample_volume)
+    loc = _per_wheel_time(contacts, local_result.sample_volume)
+    rows = []
+    for wheel, gw in g.groupby("wheel", sort=True):
+        lw = loc[loc["wheel"] == wheel]
+        gv = gw["volume"].to_numpy()
+        lv = lw["volume"].to_numpy()
+        gmed = pd.Series(gv).rolling(window, center=True, min_periods=1).median().to_numpy()
+        lmed = pd.Series(lv).rolling(window, center=True, min_periods=1).median().to_numpy()
+        npatch = gw["n_patches"].to_numpy()
+        changed = np.zeros(npatch.size, dtype=bool)
+        changed[1:] |= npatch[1:] != npatch[:-1]
+        changed[:-1] |= npatch[:-1] != npatch[1:]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            gratio = np.where(gmed > 0, gv / gmed, np.where(gv > 0, np.inf, 0.0))
+            lratio = np.where(lmed > 0, lv / lmed, np.where(lv > 0, np.inf, 0.0))
+        for k in np.flatnonzero(gratio > factor):
+            rows.append(
+                {
+                    "wheel": wheel,
+                    "t": float(gw["t"].iloc[k]),
+                    "s": float(gw["s"].iloc[k]),
+                    "n_patches": int(npatch[k]),
+                    "patches_changed": bool(changed[k]),
+                    "global_m3": float(gv[k]),
+                    "global_median_m3": float(gmed[k]),
+                    "global_ratio": float(gratio[k]),
+                    "local_m3": float(lv[k]),
+                    "local_median_m3": float(lmed[k]),
+                    "local_ratio": float(lratio[k]),
+                    "local_peak": bool(lratio[k] > factor),
+                }
+            )
+    columns = ["wheel", "t", "s", "n_patches", "patches_changed", "global_m3", "global_median_m3", "global_ratio",
+               "local_m3", "local_median_m3", "local_ratio", "local_peak"]  # fmt: skip
+    return pd.DataFrame(rows, columns=columns)
+
+
+def compare_strategies(
+    contacts: pd.DataFrame | str | os.PathLike[str],
+    wheel_profile: Any,
+    config: Mapping[str, Any] | WearConfig | None = None,
+    *,
+    strategies: Sequence[str] = STRATEGIES,
+    wheel: str = "ws1_left",
+    reference: str = "local-three",
+    peak_factor: float = 5.0,
+    peak_window: int = 51,
+) -> Comparison:
+    """Run ``strategies`` on the same contact series; tables of areas, timings and global peaks (see module)."""
+    frame = read_contacts(contacts) if isinstance(contacts, str | os.PathLike) else validate_contacts(
+        contacts, "compare_strategies(contacts)")  # fmt: skip
+    cfg = wear_config(config)
+    unknown = [s for s in strategies if s not in STRATEGIES]
+    if unknown or not strategies:
+        raise WearError(f"compare_strategies: unknown strategies {unknown}; expected a subset of {list(STRATEGIES)}")
+    if reference not in strategies:
+        raise WearError(f"compare_strategies: reference {reference!r} is not among the strategies {list(strategies)}")
+    results = {s: compute_wear(frame, s, wheel_profile, cfg) for s in strategies}
+    first = results[strategies[0]]
+    if wheel not in first.wheels:
+        raise WearError(f"compare_strategies: wheel {wheel!r} has no contacts; the series has {first.wheels}")
+    depth = pd.DataFrame({"y_m": first.grid, "y_mm": first.grid * 1e3})
+    for s, res in results.items():
+        depth[s] = res.depth[wheel].to_numpy()
+    ref = results[reference]
+    ref_area = float(ref.area[wheel])
+    ref_volume = float(ref.volume[wheel])
+    areas = pd.DataFrame(
+        {
+            "area_m2": [float(results[s].area[wheel]) for s in strategies],
+            "volume_m3": [float(results[s].volume[wheel]) for s in strategies],
+            "max_depth_m": [float(results[s].depth[wheel].max()) for s in strategies],
+            "seconds": [float(results[s].seconds) for s in strategies],
+        },
+        index=pd.Index(list(strategies), name="strategy"),
+    )
+    areas["area_relative"] = areas["area_m2"] / ref_area if ref_area > 0 else np.nan
+    areas["volume_relative"] = areas["volume_m3"] / ref_volume if ref_volume > 0 else np.nan
+    areas["seconds_relative"] = areas["seconds"] / float(ref.seconds)
+    if "global" in results:
+        peaks = global_peaks(frame, results["global"], ref, factor=peak_factor, window=peak_window)
+    else:
+        peaks = global_peaks(frame, ref, ref, factor=peak_factor, window=peak_window).iloc[:0]
+    return Comparison(wheel=wheel, results=results, depth=depth, areas=areas, peaks=peaks, reference=reference)
+
+
+def _write_csv(frame: pd.DataFrame, path: str | os.PathLike[str], header: str, index: bool) -> None:
+    with atomic_output(path) as tmp:
+        with tmp.open("w", encoding="utf-8", newline="") as handle:
+            handle.write(f"# {header}\n")
+            frame.to_csv(handle, index=index, lineterminator="\n", float_format="%.10e")
+
+
+def write_comparison(
+    comparison: Comparison,
+    areas_csv: str | os.PathLike[str],
+    peaks_csv: str | os.PathLike[str],
+    depth_csv: str | os.PathLike[str],
+) -> None:
+    """Write the three comparison tables (atomic, CSV with one ``#`` header line each)."""
+    _write_csv(comparison.areas, areas_csv,
+               f"wearlib strategy comparison, wheel {comparison.wheel}: worn area (m^2), wheel volume (m^3), "
+               f"wall time (s); *_relative = over {comparison.reference}", index=True)  # fmt: skip
+    _write_csv(comparison.peaks, peaks_csv,
+               "wearlib global-wear peaks: per-sample wheel volume (m^3) > factor x running median", index=False)
+    _write_csv(comparison.depth, depth_csv,
+               f"wearlib wear depth normal to the profile (m) of {comparison.wheel} per strategy", index=False)

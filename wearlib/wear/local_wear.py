@@ -1,0 +1,122 @@
+"""The local Archard strategies: FASTSIM on the patch grid, one wear zone per slipping cell.
+
+Per row of the contact series, FASTSIM (wearlib.contact.fastsim, slip-speed strategy ``three``,
+``original``, ``linear`` or ``squared``) gives for every cell (strip j, cell i) the pressure p (of FASTSIM's
+traction bound), the slip speed w (m/s) and the slip flag. In every slipping cell:
+
+- zone from (w, p / H) in the wear map; cells in adhesion do not wear;
+- sliding distance of a wheel particle crossing the cell, ``u = w / V * dx_j`` (seed paper eq. (11));
+- depth removed from that particle, ``k p u / H`` (seed paper eq. (3) before the wheel/rail split).
+
+Summing along strip j gives the depth per pass of a particle at lateral position y_j (seed paper eq. (4)
+before the division by the circumference: our dx_j = 2 a_j / nx already holds the ``sqrt(1 - (y/b)^2)`` of
+eq. (4)). Over the sample the particle passes ``V dt / (2 pi r)`` times, so the strip's depth over the sample
+is ``dt / (2 pi r) * sum_i k p w dx_j / H``; the wheel keeps ``wheel_share`` of it, spread uniformly over the
+strip's width ``dy cos(delta)`` on the profile's lateral axis (docs/wear.md).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numba import njit, prange
+
+from wearlib.contact.fastsim import bound_code, fastsim_patch_nb, flexibility_code
+from wearlib.contact.kalker import kalker_coefficients_nb
+from wearlib.wear.accumulate import deposit_uniform_nb
+from wearlib.wear.maps import WearMap, zone_index_nb
+
+__all__ = ["local_wear", "local_wear_nb"]
+
+
+@njit(cache=True, parallel=True)
+def local_wear_nb(
+    order, starts, V, dt, xi, eta, phi, N, a, b, r, delta, y_wheel, y_rail,
+    hardness, wheel_share, k_zone, bounds, closed, mu, G, nu, nx, ny, flex, bnd,
+    wheel_y0, wheel_h, n_wheel, rail_y0, rail_h, n_rail, inv_track_length,
+):  # fmt: skip
+    """Local wear of every row, parallel over wheels (rows of wheel w: ``order[starts[w]:starts[w+1]]``).
+
+    Same outputs as ``global_wear_nb`` (sample_zone is -1 throughout: zones are per cell here).
+    """
+    n_wheels = starts.shape[0] - 1
+    n_rows = V.shape[0]
+    n_zones = k_zone.shape[0]
+    wheel_normal = np.zeros((n_wheels, n_wheel))
+    wheel_radial = np.zeros((n_wheels, n_wheel))
+    rail_normal = np.zeros((n_wheels, n_rail))
+    rail_radial = np.zeros((n_wheels, n_rail))
+    zone_volume = np.zeros((n_wheels, n_zones))
+    total_volume = np.zeros(n_wheels)
+    sample_volume = np.zeros(n_rows)
+    sample_zone = np.full(n_rows, -1, dtype=np.int8)
+    inv_h = 1.0 / hardness
+    for w in prange(n_wheels):
+        pz = np.empty((ny, nx))
+        px = np.empty((ny, nx))
+        py = np.empty((ny, nx))
+        wx = np.empty((ny, nx))
+        wy = np.empty((ny, nx))
+        ws = np.empty((ny, nx))
+        slip = np.empty((ny, nx), dtype=np.uint8)
+        zone_rate = np.zeros(n_zones)
+        for m in range(starts[w], starts[w + 1]):
+            i = order[m]
+            if N[i] <= 0.0 or dt[i] <= 0.0:
+                continue
+            C11, C22, C23, _ = kalker_coefficients_nb(a[i] / b[i], nu)
+            fastsim_patch_nb(a[i], b[i], xi[i], eta[i], phi[i], N[i], mu, G, C11, C22, C23, V[i], nx, ny,
+                             flex, bnd, pz, px, py, wx, wy, ws, slip)  # fmt: skip
+            dy = 2.0 * b[i] / ny
+            cos_d = math.cos(delta[i])
+            # wheel cross-section area per unit of strip sum: dt / (2 pi r) * dy * wheel_share
+            to_area = dt[i] / (2.0 * math.pi * r[i]) * dy
+            for z in range(n_zones):
+                zone_rate[z] = 0.0
+            sample_total = 0.0
+            for j in range(ny):
+                yj = -b[i] + (j + 0.5) * dy
+                dx = 2.0 * a[i] * math.sqrt(1.0 - (yj / b[i]) ** 2) / nx
+                strip = 0.0  # sum_i k p w dx / H over the slipping cells (m^2/s)
+                for c in range(nx):
+                    if slip[j, c] == 0:
+                        continue
+                    z = zone_index_nb(ws[j, c], pz[j, c] * inv_h, bounds, closed)
+                    # seed paper eqs. (3) and (11): k p u / H with u = w dx / V, times V for a rate
+                    contrib = k_zone[z] * pz[j, c] * ws[j, c] * dx * inv_h
+                    strip += contrib
+                    zone_rate[z] += contrib
+                if strip <= 0.0:
+                    continue
+                area = strip * to_area  # total (wheel + rail) cross-section area of this strip over dt
+                area_wheel = wheel_share * area
+                y1 = y_wheel[i] + (yj - 0.5 * dy) * cos_d
+                y2 = y_wheel[i] + (yj + 0.5 * dy) * cos_d
+                deposit_uniform_nb(wheel_y0, wheel_h, y1, y2, area_wheel * cos_d, area_wheel,
+                                   wheel_normal[w], wheel_radial[w])  # fmt: skip
+                # rail: volume of the strip over dt per unit track length
+                rail_area = (1.0 - wheel_share) * strip * dt[i] * dy * inv_track_length
+                y1 = y_rail[i] + (yj - 0.5 * dy) * cos_d
+                y2 = y_rail[i] + (yj + 0.5 * dy) * cos_d
+                deposit_uniform_nb(rail_y0, rail_h, y1, y2, rail_area * cos_d, rail_area,
+                                   rail_normal[w], rail_radial[w])  # fmt: skip
+                sample_total += strip
+            vol = sample_total * dy * dt[i]  # total Archard volume of the sample (m^3)
+            total_volume[w] += vol
+            sample_volume[i] = wheel_share * vol
+            for z in range(n_zones):
+                zone_volume[w, z] += wheel_share * zone_rate[z] * dy * dt[i]
+    return (wheel_normal, wheel_radial, rail_normal, rail_radial, zone_volume, total_volume, sample_volume,
+            sample_zone)  # fmt: skip
+
+
+def local_wear(common: tuple, grids: tuple, wear_map: WearMap, cfg: Any, flexibility: str) -> tuple:
+    """Run ``local_wear_nb`` with the config's FASTSIM settings (mu, G, nu, nx, ny, bound)."""
+    order, starts, V, dt, xi, eta, phi, N, a, b, r, delta, y_wheel, y_rail, hardness, share = common
+    return local_wear_nb(
+        order, starts, V, dt, xi, eta, phi, N, a, b, r, delta, y_wheel, y_rail, hardness, share,
+        wear_map.k, wear_map.bounds, wear_map.closed, cfg["mu"], cfg["G_pa"], cfg["nu"], cfg["nx"], cfg["ny"],
+        flexibility_code(flexibility), bound_code(cfg["bound"]), *grids,
+    )  # fmt: skip
