@@ -294,3 +294,27 @@ def test_delta_in_degrees_unlabelled_is_caught():
     df["delta"] = np.degrees(df["delta"]) + 5.0
     with pytest.raises(ContactsError, match="delta"):
         validate_contacts(df)
+
+
+def test_parquet_units_metadata_converted_and_checked(tmp_path):
+    """A Parquet file whose metadata says kN is converted; one with an unknown unit is rejected."""
+    import json
+
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    si = validate_contacts(_contacts())
+    user = si.copy()
+    user["N"] = si["N"] / 1000.0
+    units = dict(CONTACT_COLUMNS, N="kN")
+    table = pa.Table.from_pandas(user, preserve_index=False)
+    meta = dict(table.schema.metadata or {})
+    meta[b"wearlib.units"] = json.dumps(units).encode()
+    pq.write_table(table.replace_schema_metadata(meta), tmp_path / "kn.parquet")
+    back = read_contacts(tmp_path / "kn.parquet")
+    np.testing.assert_allclose(back["N"], si["N"], rtol=1e-14)
+    units["N"] = "lbf"
+    meta[b"wearlib.units"] = json.dumps(units).encode()
+    pq.write_table(table.replace_schema_metadata(meta), tmp_path / "lbf.parquet")
+    with pytest.raises(ContactsError, match="lbf"):
+        read_contacts(tmp_path / "lbf.parquet")

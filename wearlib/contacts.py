@@ -324,15 +324,20 @@ def _parse_units_line(line: str, source: str) -> dict[str, str]:
     return units
 
 
-def _apply_units(df: pd.DataFrame, units: Mapping[str, str], source: str) -> pd.DataFrame:
-    """Convert the required columns from ``units`` to SI (explicit factors only)."""
+def _unit_factors(units: Mapping[str, str], source: str) -> dict[str, float]:
+    """Factor to SI of every required column; ContactsError if a unit is missing or not accepted."""
     lacking = [c for c in CONTACT_COLUMNS if c not in units]
     if lacking:
         raise ContactsError(
             f"{source}: the units header gives no unit for column(s) {', '.join(repr(c) for c in lacking)}; "
             f"expected a unit for every required column, e.g. {units_header()!r}"
         )
-    factors = {c: _unit_factor(c, units[c], source) for c in CONTACT_COLUMNS}
+    return {c: _unit_factor(c, units[c], source) for c in CONTACT_COLUMNS}
+
+
+def _apply_units(df: pd.DataFrame, units: Mapping[str, str], source: str) -> pd.DataFrame:
+    """Convert the required columns from ``units`` to SI (explicit factors only)."""
+    factors = _unit_factors(units, source)
     converted = {c: f for c, f in factors.items() if f != 1.0}
     if not converted:
         return df
@@ -402,10 +407,17 @@ def _read_parquet(path: Path) -> pd.DataFrame:
     df = table.to_pandas()
     metadata = table.schema.metadata or {}
     if _PARQUET_UNITS_KEY in metadata:
-        units = json.loads(metadata[_PARQUET_UNITS_KEY].decode("utf-8"))
+        try:
+            units = json.loads(metadata[_PARQUET_UNITS_KEY].decode("utf-8"))
+        except (UnicodeDecodeError, json.JSONDecodeError):
+            raise ContactsError(f"{source}: unreadable '{_PARQUET_UNITS_KEY.decode()}' metadata") from None
+        if not isinstance(units, dict):
+            raise ContactsError(f"{source}: '{_PARQUET_UNITS_KEY.decode()}' metadata is not a column -> unit map")
         missing = [c for c in CONTACT_COLUMNS if c not in df.columns]
         if missing:
             _validate(df, source)
+        if all(f == 1.0 for f in _unit_factors(units, source).values()):
+            return _validate(df, source)
         typed = df.copy()
         for name in CONTACT_COLUMNS:
             if name != "side":
