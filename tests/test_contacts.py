@@ -318,3 +318,12 @@ def test_parquet_units_metadata_converted_and_checked(tmp_path):
     pq.write_table(table.replace_schema_metadata(meta), tmp_path / "lbf.parquet")
     with pytest.raises(ContactsError, match="lbf"):
         read_contacts(tmp_path / "lbf.parquet")
+
+
+def test_csv_with_byte_order_mark_and_crlf(tmp_path):
+    """Spreadsheet exports often start with a UTF-8 byte-order mark and use CRLF line ends."""
+    df = validate_contacts(_contacts())
+    text = units_header() + "\n" + df.to_csv(index=False)
+    path = tmp_path / "excel.csv"
+    path.write_bytes(b"\xef\xbb\xbf" + text.replace("\n", "\r\n").encode())
+    pd.testing.assert_frame_equal(read_contacts(path), df, check_exact=True)

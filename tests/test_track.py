@@ -370,3 +370,11 @@ def test_numba_kernel_matches_track_at(ref):
     # off the ends: end values held, slopes 0
     out = track_at_nb(-5.0, arrays["s"], arrays["curvature"], arrays["cant"], arrays["speed_sq"])
     assert out[2] == pytest.approx(ref.speed[0]) and out[3:] == (0.0, 0.0, 0.0)
+
+
+def test_csv_with_byte_order_mark_and_crlf(tmp_path):
+    path = tmp_path / "excel.csv"
+    body = "# wearlib track: mine\r\ns_m,curvature_1pm,cant_mm,speed_kmh\r\n0,0,0,72\r\n10,0,0,72\r\n"
+    path.write_bytes(b"\xef\xbb\xbf" + body.encode())
+    track = Track.from_csv(path)
+    assert track.name == "mine" and track.speed[1] == 20.0

@@ -350,7 +350,7 @@ def _apply_units(df: pd.DataFrame, units: Mapping[str, str], source: str) -> pd.
 def _read_csv(path: Path) -> pd.DataFrame:
     source = str(path)
     comments: list[str] = []
-    with path.open("r", encoding="utf-8") as handle:
+    with path.open("r", encoding="utf-8-sig") as handle:
         for line in handle:
             if line.startswith("#"):
                 comments.append(line.rstrip("\r\n"))
@@ -368,7 +368,7 @@ def _read_csv(path: Path) -> pd.DataFrame:
         raise ContactsError(f"{source}: {len(unit_lines)} units header lines; expected exactly one")
     units = _parse_units_line(unit_lines[0], source)
     try:
-        raw = pd.read_csv(path, skiprows=len(comments), skipinitialspace=True)
+        raw = pd.read_csv(path, skiprows=len(comments), skipinitialspace=True, encoding="utf-8-sig")
     except pd.errors.EmptyDataError:
         raise ContactsError(
             f"{source}: no column header after the comment lines; expected {', '.join(CONTACT_COLUMNS)}"

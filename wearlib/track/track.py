@@ -339,14 +339,14 @@ class Track:
         if not path.is_file():
             raise TrackError(f"{source}: track file not found")
         comments: list[str] = []
-        with path.open("r", encoding="utf-8") as handle:
+        with path.open("r", encoding="utf-8-sig") as handle:
             for line in handle:
                 if line.startswith("#"):
                     comments.append(line.rstrip("\r\n"))
                 else:
                     break
         try:
-            raw = pd.read_csv(path, skiprows=len(comments), dtype=str, keep_default_na=False,
+            raw = pd.read_csv(path, skiprows=len(comments), dtype=str, keep_default_na=False, encoding="utf-8-sig",
                               skipinitialspace=True)  # fmt: skip
         except pd.errors.EmptyDataError:
             raise TrackError(f"{source}: no column header; expected the columns {', '.join(CSV_COLUMNS)}") from None
