@@ -170,15 +170,26 @@ def _patch(a, b, xi, eta, phi, N, mu, G, C11, C22, C23, V, nx, ny, flex_code, bn
     Leq = equivalent_flexibility_nb(flex_code, xi, eta, phi, a, b, L1, L2, L3)
     three = flex_code == FLEX_THREE
     elliptic = bnd_code == BOUND_ELLIPTIC
-    if elliptic:
-        p0 = 3.0 * N / (2.0 * math.pi * a * b)  # Hertz pressure peak
-    else:
-        p0 = 2.0 * N / (math.pi * a * b)  # FASTSIM parabolic pressure peak (Kalker 1982)
+    # Pressure shape: parabolic (Kalker 1982) 1 - x^2/a^2 - y^2/b^2, peak 2N/(pi a b), or Hertz
+    # sqrt(1 - x^2/a^2 - y^2/b^2), peak 3N/(2 pi a b). The peak is normalised so that the grid sum of
+    # pz dA is exactly N (a 1e-4 correction at 40 x 40): then |F| <= mu N holds exactly on the grid.
+    # Cell pressure = p0 (a_j/a)^k shape(t_i), t_i = 1 - (2i + 1)/nx, k = 2 (parabolic) or 1 (elliptic).
+    s_x = 0.0
+    for i in range(nx):
+        t = 1.0 - (2.0 * i + 1.0) / nx
+        s_x += math.sqrt(1.0 - t * t) if elliptic else 1.0 - t * t
+    dy = 2.0 * b / ny
+    s_tot = 0.0
+    for j in range(ny):
+        yb = -1.0 + (j + 0.5) * dy / b
+        rj = 1.0 - yb * yb  # (a_j / a)^2
+        s_tot += (2.0 * a * math.sqrt(rj) / nx) * dy * (math.sqrt(rj) if elliptic else rj)
+    p0 = N / (s_tot * s_x)
     kx = xi / L1
     ky = eta / L2
     kphi = phi / L3
-    dy = 2.0 * b / ny
     inv_a2 = 1.0 / (a * a)
+    track_u = three and store  # the displacement is only needed for the three-flexibility slip velocity
     Fx = 0.0
     Fy = 0.0
     Mz = 0.0
@@ -198,6 +209,10 @@ def _patch(a, b, xi, eta, phi, N, mu, G, C11, C22, C23, V, nx, ny, flex_code, bn
         uxp = 0.0  # elastic displacement at the previous cell centre (three flexibilities)
         uyp = 0.0
         xp = aj  # previous point: the leading edge
+        sum_px = 0.0
+        sum_py = 0.0
+        sum_xpy = 0.0
+        n_adh = 0
         for i in range(nx):
             xc = aj - (i + 0.5) * dx  # cell centre
             step = xp - xc  # dx/2 for the first cell, dx after
@@ -205,40 +220,39 @@ def _patch(a, b, xi, eta, phi, N, mu, G, C11, C22, C23, V, nx, ny, flex_code, bn
             pHx = pxp - step * kxs
             pHy = pyp - step * (ky + kphi * xm)
             rc = (aj2 - xc * xc) * inv_a2
-            pzc = p0 * (math.sqrt(rc) if elliptic else rc)
+            pzc = p0 * math.sqrt(rc) if elliptic else p0 * rc
             g = mu * pzc  # traction bound at the cell centre
-            pH = math.sqrt(pHx * pHx + pHy * pHy)
-            if pH > g:
-                lam = g / pH if pH > 0.0 else 0.0
+            pH2 = pHx * pHx + pHy * pHy
+            if pH2 > g * g:
+                lam = g / math.sqrt(pH2)
                 slipping = True
             else:
                 lam = 1.0
                 slipping = False
+                n_adh += 1
             pxk = lam * pHx
             pyk = lam * pHy
-            Fx += pxk * dA
-            Fy += pyk * dA
-            Mz += (xc * pyk - y * pxk) * dA
-            area += dA
-            if three:
-                uHx = uxp - step * sx
-                uHy = uyp - step * (eta + phi * xm)
-                uxp = lam * uHx
-                uyp = lam * uHy
-            if slipping:
-                if three:
-                    f = -V * (1.0 - lam) / step
-                    cwx = f * uHx
-                    cwy = f * uHy
-                else:
-                    f = -V * Leq * (1.0 - lam) / step
-                    cwx = f * pHx
-                    cwy = f * pHy
-            else:
-                cwx = 0.0
-                cwy = 0.0
-                area_adh += dA
+            sum_px += pxk
+            sum_py += pyk
+            sum_xpy += xc * pyk
             if store:
+                if track_u:
+                    uHx = uxp - step * sx
+                    uHy = uyp - step * (eta + phi * xm)
+                    uxp = lam * uHx
+                    uyp = lam * uHy
+                if slipping:
+                    if three:
+                        f = -V * (1.0 - lam) / step
+                        cwx = f * uHx
+                        cwy = f * uHy
+                    else:
+                        f = -V * Leq * (1.0 - lam) / step
+                        cwx = f * pHx
+                        cwy = f * pHy
+                else:
+                    cwx = 0.0
+                    cwy = 0.0
                 pz[j, i] = pzc
                 px[j, i] = pxk
                 py[j, i] = pyk
@@ -249,6 +263,11 @@ def _patch(a, b, xi, eta, phi, N, mu, G, C11, C22, C23, V, nx, ny, flex_code, bn
             pxp = pxk
             pyp = pyk
             xp = xc
+        Fx += sum_px * dA
+        Fy += sum_py * dA
+        Mz += (sum_xpy - y * sum_px) * dA
+        area += nx * dA
+        area_adh += n_adh * dA
     return Fx, Fy, Mz, area_adh / area
 
 
