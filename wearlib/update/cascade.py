@@ -16,6 +16,7 @@ import numpy as np
 from wearlib.update.config import validate_update_config
 from wearlib.update.metrics import (
     count_contact_jumps,
+    curvature_growth,
     decide_status,
     flange_metrics_si,
     is_stopped,
@@ -41,16 +42,22 @@ def grid_arc_length(profile, grid: np.ndarray) -> np.ndarray:
 
 
 def conicity_metrics(contact_table) -> dict[str, Any]:
-    """Equivalent conicity at 3 mm and the number of contact-point jumps of a contact table (None if absent)."""
-    if contact_table is None:
-        return {"conicity_3mm": None, "contact_point_jumps": None}
-    from wearlib.contact.geometry import equivalent_conicity
+    """Equivalent conicity at 3 mm and the number of contact-point jumps of a contact table (None if absent).
 
-    con = float(equivalent_conicity(contact_table, amplitude=_CONICITY_AMPLITUDE))
-    return {
-        "conicity_3mm": con if np.isfinite(con) else None,
-        "contact_point_jumps": count_contact_jumps(contact_table),
-    }
+    A table whose shifts do not cover +-3 mm gives ``conicity_3mm = None`` and says why in ``conicity_note``.
+    """
+    if contact_table is None:
+        return {"conicity_3mm": None, "contact_point_jumps": None, "conicity_note": "no contact table given"}
+    from wearlib.contact.geometry import ContactGeometryError, equivalent_conicity
+
+    note = ""
+    try:
+        con: float | None = float(equivalent_conicity(contact_table, amplitude=_CONICITY_AMPLITUDE))
+    except ContactGeometryError as exc:
+        con, note = None, str(exc)
+    if con is not None and not np.isfinite(con):
+        con, note = None, "equivalent conicity is not finite"
+    return {"conicity_3mm": con, "contact_point_jumps": count_contact_jumps(contact_table), "conicity_note": note}
 
 
 def _zone(y: np.ndarray, si: Mapping[str, float]) -> np.ndarray:
@@ -70,10 +77,7 @@ def _profile_metrics(new, current, si: Mapping[str, float]) -> dict[str, Any]:
     out["max_curvature_per_m"] = float(abs(k_new[i]))
     out["max_curvature_y_m"] = float(y[i])
     if y.shape == np.asarray(current.y).shape and np.array_equal(y, current.y):
-        dk = np.where(zone, np.abs(k_new - k_old), -1.0)
-        j = int(np.argmax(dk))
-        out["max_curvature_change_per_m"] = float(dk[j])
-        out["max_curvature_change_y_m"] = float(y[j])
+        out["curvature_growth_per_m"], out["curvature_growth_y_m"] = curvature_growth(y, k_new, k_old, zone)
         # RMS of the normal distance between the profiles over the worn zone, weighted by arc length:
         # normal distance = vertical change x |cos(slope)| = dz x |n_z|
         nz = np.abs(inward_normal(y, z_old)[:, 1])
@@ -84,8 +88,8 @@ def _profile_metrics(new, current, si: Mapping[str, float]) -> dict[str, Any]:
         w = np.where(zone, w, 0.0)
         out["rms_change_m"] = float(np.sqrt(np.dot(w, ((z_new - z_old) * nz) ** 2) / w.sum()))
     else:
-        out["max_curvature_change_per_m"] = None
-        out["max_curvature_change_y_m"] = None
+        out["curvature_growth_per_m"] = None
+        out["curvature_growth_y_m"] = None
         out["rms_change_m"] = None
     return out
 
@@ -132,9 +136,16 @@ def update_iteration(
         raise ValueError("wear grid must hold >= 3 strictly increasing lateral positions (m)")
 
     s_grid = grid_arc_length(profile, grid)
-    smoothed = smooth_distribution(s_grid, raw, si["smoothing_cutoff"])
+    # smooth inside the worn zone only: the conservative filter keeps the zone's worn area in the zone, so
+    # nothing leaks onto the protected flange back / field side (wear outside the zone is dropped, recorded)
     in_zone = _zone(grid, si)
-    sized_on = np.where(in_zone, smoothed, 0.0)
+    if np.count_nonzero(in_zone) < 3:
+        raise ValueError(f"the wear grid {grid[0] * 1e3:.2f} ... {grid[-1] * 1e3:.2f} mm has fewer than 3 points "
+                         "between update.flange_back_limit_mm and update.field_side_limit_mm")
+    smoothed = np.zeros_like(raw)
+    smoothed[in_zone] = smooth_distribution(s_grid[in_zone], raw[in_zone], si["smoothing_cutoff"])
+    sized_on = smoothed
+    zone_area = worn_area(s_grid[in_zone], raw[in_zone])
 
     metrics: dict[str, Any] = {
         "iteration": int(iteration),
@@ -149,9 +160,14 @@ def update_iteration(
         "wear_peak_to_mean": wear_peak_to_mean(raw),
         "wear_peak_to_mean_smoothed": wear_peak_to_mean(sized_on),
         "contact_table_profile": contact_table_profile if contact_table is not None else None,
+        # the distance at which the contact table's profile ran: before this step for the current profile
+        "start_distance_m": cumulative_before,
+        "conicity_distance_m": (cumulative_before if contact_table_profile == "current" else None),
     }
     area_raw = metrics["mission_worn_area_m2"]
-    metrics["smoothing_area_change"] = (worn_area(s_grid, smoothed) / area_raw - 1.0) if area_raw > 0 else 0.0
+    metrics["smoothing_area_change"] = (
+        worn_area(s_grid[in_zone], smoothed[in_zone]) / zone_area - 1.0 if zone_area > 0 else 0.0)
+    metrics["mission_area_outside_zone_m2"] = max(area_raw - zone_area, 0.0)
     metrics.update(conicity_metrics(contact_table))
 
     try:
@@ -174,10 +190,12 @@ def update_iteration(
         "max_depth_m": float(applied_zone[k]),
         "max_depth_y_m": float(grid[k]),
         "worn_area_m2": worn_area(s_grid, applied_zone),
-        "masked_area_m2": float(upd.masked_area),
+        "masked_area_m2": step.scale * metrics["mission_area_outside_zone_m2"],
         "valid": bool(upd.valid),
         "reason": upd.reason,
     })
+    if contact_table_profile == "new" and contact_table is not None:
+        metrics["conicity_distance_m"] = step.cumulative_distance
     if not upd.valid:  # the step is not applied: the profile and the distance stay where they were
         metrics.update({"unstable_at_y_m": upd.where, "attempted_step_distance_m": step.step_distance,
                         "step_distance_m": 0.0, "cumulative_distance_m": cumulative_before})
@@ -228,7 +246,7 @@ def pass_through(profile, previous_metrics: Mapping[str, Any], iteration: int) -
         "max_depth_m": 0.0,
         "worn_area_m2": 0.0,
         "rms_change_m": 0.0,
-        "max_curvature_change_per_m": 0.0,
+        "curvature_growth_per_m": 0.0,
         "limits_reached": list(m.get("limits_reached") or []),
     })
     return profile, m

@@ -53,8 +53,9 @@ DEFAULT_UPDATE_CONFIG: dict[str, Any] = {
         "conicity_max": 0.4,
     },
     # Instability thresholds: a profile whose curvature exceeds max_curvature_per_mm anywhere in the worn
-    # zone (a radius below 1/value mm), or whose curvature changes by more than curvature_jump_per_mm in
-    # one step, is unstable; so is a profile that folds or self-intersects.
+    # zone (a radius below 1/value mm), or whose curvature grows in one step by more than
+    # curvature_jump_per_mm beyond the largest curvature within 0.5 mm before, is unstable; so is a profile
+    # that folds or self-intersects.
     "stability": {
         "max_curvature_per_mm": 0.25,
         "curvature_jump_per_mm": 0.1,

@@ -5,7 +5,8 @@ Status, in order of precedence:
 
 - ``unstable``: the update was refused (fold, self-intersection, a profile the Profile class rejects, no
   wear to size the step on) or the new profile's curvature spikes (maximum curvature in the worn zone above
-  ``stability.max_curvature_per_mm``, or a change of curvature in one step above ``curvature_jump_per_mm``);
+  ``stability.max_curvature_per_mm``, or a curvature growth in one step above ``curvature_jump_per_mm``:
+  see :func:`curvature_growth`);
 - ``limit-reached``: a maintenance limit is reached (Sd <= Sd_min, Sh >= Sh_max, qR <= qR_min,
   conicity >= conicity_max); ``limits_reached`` lists which;
 - ``last-iteration``: the iteration is the last of the static DAG (iterations are 0 ... max_iterations - 1);
@@ -33,6 +34,8 @@ __all__ = [
     "STOPPING_STATUSES",
     "profile_curvature",
     "wear_peak_to_mean",
+    "curvature_growth",
+    "CURVATURE_WINDOW",
     "count_contact_jumps",
     "flange_metrics_si",
     "decide_status",
@@ -45,6 +48,8 @@ STATUSES = ("continue", "limit-reached", "unstable", "last-iteration", "stopped"
 #: Statuses after which the next iterations pass the profile through.
 STOPPING_STATUSES = ("limit-reached", "unstable", "stopped")
 _PEAK_SUPPORT = 1e-3  # the worn width for the peak-to-mean ratio: where depth > 0.1 % of its maximum
+#: half-width (m) of the neighbourhood of the previous profile a new curvature is compared with
+CURVATURE_WINDOW = 0.5e-3
 _JUMP_THRESHOLD = 1e-3  # a contact-point jump: the wheel contact point moves > 1 mm between adjacent shifts
 
 
@@ -65,6 +70,26 @@ def profile_curvature(y: np.ndarray, z: np.ndarray) -> np.ndarray:
     return -(ys * zss - zs * yss) / np.power(ys * ys + zs * zs, 1.5)
 
 
+def curvature_growth(y: np.ndarray, k_new: np.ndarray, k_old: np.ndarray, zone: np.ndarray,
+                     window: float = CURVATURE_WINDOW) -> tuple[float, float]:
+    """Largest growth of |curvature| in one step, and where (m): max over the zone of
+    |k_new(y)| - max |k_old| within +-``window`` of y, clipped at 0.
+
+    Comparing with a neighbourhood rather than the same y keeps the (real) curvature discontinuities of a
+    profile made of sections (S1002's arc-to-line joins) from counting as spikes when wear moves them by a
+    fraction of a millimetre; a new sharp ridge or groove still counts in full.
+    """
+    a_old = np.abs(k_old)
+    lo = np.searchsorted(y, y - window, side="left")
+    hi = np.searchsorted(y, y + window, side="right")
+    best, where = 0.0, float(y[0])
+    for i in np.flatnonzero(zone):
+        g = abs(k_new[i]) - float(a_old[lo[i] : hi[i]].max())
+        if g > best:
+            best, where = float(g), float(y[i])
+    return best, where
+
+
 def wear_peak_to_mean(depth: np.ndarray) -> float | None:
     """Maximum over mean of a wear distribution, the mean taken over its worn width (depth > 0.1 % of max).
 
@@ -79,24 +104,11 @@ def wear_peak_to_mean(depth: np.ndarray) -> float | None:
 
 
 def count_contact_jumps(table, threshold: float = _JUMP_THRESHOLD) -> int:
-    """Number of jumps of the main contact point along the shift in a contact table (both wheels).
+    """Number of jumps (> ``threshold``, m, between neighbouring shifts) of the touching contact point on
+    the wheel in a contact table, both wheels: ``wearlib.contact.geometry.contact_point_jumps``."""
+    from wearlib.contact.geometry import contact_point_jumps
 
-    Uses ``wearlib.contact.geometry.contact_point_jumps`` when that module provides it; otherwise counts,
-    per side, the steps between adjacent shifts where patch 0's ``y_wheel`` moves by more than ``threshold``.
-    """
-    try:
-        from wearlib.contact.geometry import contact_point_jumps  # type: ignore[attr-defined]
-    except ImportError:
-        contact_point_jumps = None
-    if contact_point_jumps is not None:
-        jumps = contact_point_jumps(table)
-        return int(len(jumps)) if not isinstance(jumps, (int, np.integer)) else int(jumps)
-    count = 0
-    main = table[table["patch"] == 0]
-    for _, side in main.groupby("side", sort=True):
-        yw = side.sort_values("shift")["y_wheel"].to_numpy(dtype=float)
-        count += int(np.sum(np.abs(np.diff(yw)) > threshold))
-    return count
+    return int(contact_point_jumps(table, threshold=threshold).count)
 
 
 def flange_metrics_si(profile) -> dict[str, float]:
@@ -122,12 +134,12 @@ def decide_status(
             f"stability.max_curvature_per_mm = {si['max_curvature'] / 1e3:g}",
             [],
         )
-    kjump = metrics.get("max_curvature_change_per_m")
+    kjump = metrics.get("curvature_growth_per_m")
     if kjump is not None and kjump > si["curvature_jump"]:
         return (
             "unstable",
-            f"curvature spike: the curvature changed by {kjump / 1e3:.3f} 1/mm in one step at y = "
-            f"{metrics['max_curvature_change_y_m'] * 1e3:.2f} mm, above stability.curvature_jump_per_mm = "
+            f"curvature spike: the curvature grew by {kjump / 1e3:.3f} 1/mm in one step at y = "
+            f"{metrics['curvature_growth_y_m'] * 1e3:.2f} mm, above stability.curvature_jump_per_mm = "
             f"{si['curvature_jump'] / 1e3:g}",
             [],
         )

@@ -1,0 +1,163 @@
+"""Stability metrics, status logic and metrics.json (wearlib/update/metrics.py)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from wearlib.update.config import validate_update_config
+from wearlib.update.metrics import (
+    count_contact_jumps,
+    decide_status,
+    flange_metrics_si,
+    is_stopped,
+    profile_curvature,
+    read_metrics,
+    wear_peak_to_mean,
+    write_metrics,
+)
+
+
+@pytest.fixture(scope="module")
+def new_s1002_metrics():
+    from wearlib.profiles import s1002
+
+    return flange_metrics_si(s1002())
+
+
+def test_new_s1002_flange_metrics(new_s1002_metrics):
+    # EN 13715 / reference/geometry.md: Sd 32.5, Sh 28, qR 10.79 mm
+    assert new_s1002_metrics["Sd_m"] == pytest.approx(32.5e-3, abs=0.01e-3)
+    assert new_s1002_metrics["Sh_m"] == pytest.approx(28.0e-3, abs=0.01e-3)
+    assert new_s1002_metrics["qR_m"] == pytest.approx(10.79e-3, abs=0.02e-3)
+
+
+def _metrics(base, **extra):
+    m = dict(base, valid=True, reason="", conicity_3mm=0.15, max_curvature_per_m=83.3, max_curvature_y_m=-0.055,
+             curvature_growth_per_m=0.0, curvature_growth_y_m=0.0)
+    m.update(extra)
+    return m
+
+
+def test_new_s1002_continues_with_the_default_limits(new_s1002_metrics):
+    cfg = validate_update_config()
+    assert decide_status(_metrics(new_s1002_metrics), cfg, 0, 4) == ("continue", "", [])
+    status, reason, _ = decide_status(_metrics(new_s1002_metrics), cfg, 3, 4)
+    assert status == "last-iteration" and "max_iterations = 4" in reason
+
+
+@pytest.mark.parametrize(
+    "limits, which",
+    [
+        ({"Sd_min_mm": 32.6}, "Sd"),  # Sd 32.5 <= 32.6
+        ({"Sh_max_mm": 27.9}, "Sh"),  # Sh 28 >= 27.9
+        ({"qR_min_mm": 10.8}, "qR"),  # qR 10.79 <= 10.8
+        ({"conicity_max": 0.15}, "conicity"),  # 0.15 >= 0.15
+    ],
+)
+def test_each_maintenance_limit_on_the_new_s1002(new_s1002_metrics, limits, which):
+    cfg = validate_update_config({"limits": limits})
+    status, reason, reached = decide_status(_metrics(new_s1002_metrics), cfg, 0, 4)
+    assert status == "limit-reached" and reached == [which] and which in reason
+    # just on the safe side of the same limit: continue
+    safe = {k: (v - 0.2 if k in ("Sd_min_mm", "qR_min_mm") else v + 0.2 if k == "Sh_max_mm" else v + 0.01)
+            for k, v in limits.items()}
+    assert decide_status(_metrics(new_s1002_metrics), validate_update_config({"limits": safe}), 0, 4)[0] == "continue"
+
+
+def test_limit_reached_takes_precedence_over_last_iteration(new_s1002_metrics):
+    cfg = validate_update_config({"limits": {"Sd_min_mm": 33.0, "qR_min_mm": 11.0}})
+    status, _, reached = decide_status(_metrics(new_s1002_metrics), cfg, 3, 4)
+    assert status == "limit-reached" and reached == ["Sd", "qR"]
+
+
+def test_unstable_statuses(new_s1002_metrics):
+    cfg = validate_update_config({"limits": {"Sd_min_mm": 33.0}})
+    status, reason, _ = decide_status(_metrics(new_s1002_metrics, valid=False, reason="folds at y = -39 mm"), cfg, 0, 4)
+    assert (status, reason) == ("unstable", "folds at y = -39 mm")  # before any limit
+    status, reason, _ = decide_status(_metrics(new_s1002_metrics, max_curvature_per_m=300.0), cfg, 0, 4)
+    assert status == "unstable" and "curvature spike" in reason and "-55.00 mm" in reason
+    status, reason, _ = decide_status(_metrics(new_s1002_metrics, curvature_growth_per_m=150.0), cfg, 0, 4)
+    assert status == "unstable" and "grew by 0.150 1/mm" in reason
+
+
+def test_is_stopped():
+    assert is_stopped({"status": "unstable"}) and is_stopped({"status": "limit-reached"})
+    assert is_stopped({"status": "stopped"})
+    assert not is_stopped({"status": "continue"}) and not is_stopped(None)
+
+
+def test_curvature_of_circles_and_of_the_s1002_flange_tip():
+    R = 0.012
+    t = np.linspace(np.radians(30), np.radians(150), 400)
+    y, z = -R * np.cos(t), R * np.sin(t)  # a bump (convex), y increasing
+    np.testing.assert_allclose(profile_curvature(y, z)[2:-2], 1 / R, rtol=1e-4)
+    np.testing.assert_allclose(profile_curvature(y, -z + 0.03)[2:-2], -1 / R, rtol=1e-4)  # a hollow
+    from wearlib.profiles import s1002
+
+    p = s1002()
+    k = profile_curvature(p.y, p.z)
+    tip = np.abs(p.y + 0.055) < 4e-3  # section G: an R12 arc around the flange tip (EN 13715)
+    np.testing.assert_allclose(k[tip], 1 / 0.012, rtol=1e-3)
+    root = (p.y < -0.0355) & (p.y > -0.038)  # section D: the R13 flange root, concave
+    np.testing.assert_allclose(k[root], -1 / 0.013, rtol=1e-3)
+
+
+def test_peak_to_mean():
+    y = np.linspace(-1, 1, 20001)
+    assert wear_peak_to_mean(np.sqrt(np.clip(1 - (y / 0.5) ** 2, 0, None))) == pytest.approx(4 / math.pi, rel=2e-3)
+    assert wear_peak_to_mean(np.where(np.abs(y) < 0.3, 2e-6, 0.0)) == pytest.approx(1.0)
+    assert wear_peak_to_mean(np.zeros(5)) is None
+
+
+_TABLE_COLUMNS = ("shift", "side", "patch", "y_wheel", "z_wheel", "y_rail", "z_rail", "y_contact", "z_contact",
+                  "delta", "r", "roll", "dz", "kx_wheel", "ky_wheel", "kx_rail", "ky_rail", "A", "B", "gap")
+
+
+def synthetic_table(shifts, y_wheel_left, gamma=0.2, r0=0.46):
+    """A contact table of a conical wheelset (conicity gamma), with the left contact point given."""
+    rows = []
+    for u, yl in zip(shifts, y_wheel_left):
+        for side, sign, yw in (("left", 1.0, yl), ("right", -1.0, u)):
+            row = dict.fromkeys(_TABLE_COLUMNS, 0.0)
+            row.update(shift=float(u), side=side, patch=0, y_wheel=float(yw), r=r0 + sign * gamma * u,
+                       y_contact=sign * 0.75)
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def test_contact_point_jumps_and_conicity_from_a_table():
+    from wearlib.update.cascade import conicity_metrics
+
+    shifts = np.round(np.arange(-0.005, 0.00501, 0.0005), 7)
+    table = synthetic_table(shifts, np.where(shifts > 0.0025, -0.03, -shifts))  # one jump onto the flange
+    assert count_contact_jumps(table) == 1
+    m = conicity_metrics(table)
+    # a cone: delta_r = 2 gamma u, so the equivalent conicity is gamma at any amplitude (EN 15302)
+    assert m["conicity_3mm"] == pytest.approx(0.2, rel=1e-3) and m["contact_point_jumps"] == 1
+    narrow = synthetic_table(shifts[np.abs(shifts) < 0.002], -shifts[np.abs(shifts) < 0.002])
+    m = conicity_metrics(narrow)
+    assert m["conicity_3mm"] is None and "amplitude" in m["conicity_note"]
+
+
+def test_write_and_read_metrics(tmp_path):
+    path = tmp_path / "it" / "metrics.json"
+    m = {"status": "continue", "Sd_m": np.float64(0.0325), "n": np.int64(3), "ok": np.bool_(True), "none": None,
+         "limits_reached": ()}
+    write_metrics(m, path)
+    back = read_metrics(path)
+    assert back == {"status": "continue", "Sd_m": 0.0325, "n": 3, "ok": True, "none": None, "limits_reached": []}
+    assert list(path.parent.iterdir()) == [path]  # no temporary file left behind
+    first = path.read_bytes()
+    write_metrics(m, path)
+    assert path.read_bytes() == first  # deterministic bytes
+    with pytest.raises(ValueError, match="not finite"):
+        write_metrics({"status": "continue", "x": float("nan")}, tmp_path / "bad.json")
+    assert not (tmp_path / "bad.json").exists()
+    (tmp_path / "other.json").write_text(json.dumps({"a": 1}))
+    with pytest.raises(ValueError, match="other.json"):
+        read_metrics(tmp_path / "other.json")

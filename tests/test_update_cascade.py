@@ -1,0 +1,129 @@
+"""One cascade iteration end to end (wearlib/update/cascade.py): step, smoothing, removal, metrics, stops."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+
+from wearlib.update import pass_through, update_iteration
+from wearlib.update.metrics import flange_metrics_si
+
+GRID = np.arange(-0.075, 0.065 + 1e-9, 1e-4)
+MISSION = 20e3  # m
+
+
+@pytest.fixture(scope="module")
+def wheel():
+    from wearlib.profiles import s1002
+
+    return s1002()
+
+
+def _semi(centre, half_width, peak):
+    return peak * np.sqrt(np.clip(1 - ((GRID - centre) / half_width) ** 2, 0, None))
+
+
+def _wear(scale=1.0):
+    left = _semi(0.0, 0.006, 2e-7) + _semi(-0.036, 0.003, 6e-7)
+    right = _semi(0.001, 0.006, 2e-7) + _semi(-0.036, 0.003, 5e-7)
+    return {"ws1_left": scale * left, "ws1_right": scale * right, "ws2_left": 0.5 * left, "ws2_right": 0.5 * right}
+
+
+def test_max_depth_step_and_cumulative_distance(wheel):
+    new, m = update_iteration(wheel, GRID, _wear(), MISSION, iteration=0, max_iterations=3)
+    assert m["status"] == "continue" and m["valid"]
+    assert m["max_depth_m"] == pytest.approx(1e-4, rel=1e-12)  # the removed depth peaks at 0.1 mm
+    assert m["max_depth_y_m"] == pytest.approx(-0.036, abs=0.5e-3)
+    assert m["step_distance_m"] == pytest.approx(m["scale"] * MISSION)
+    assert m["cumulative_distance_m"] == pytest.approx(m["step_distance_m"])
+    assert abs(m["smoothing_area_change"]) < 1e-3  # worn area conserved by the smoothing
+    # the profile really lost that much: largest normal change ~ 0.1 mm, nothing added anywhere
+    old = shapely.LineString(np.column_stack((wheel.y, wheel.z)))
+    normal_change = shapely.distance(shapely.points(np.column_stack((new.y, new.z))), old)
+    assert normal_change.max() == pytest.approx(1e-4, rel=0.01)
+    assert np.max(wheel.z - new.z) > 1.5e-4  # vertically more: the peak sits on the inclined flange root
+    assert np.all(new.z <= wheel.z + 1e-12)
+    assert m["Sd_m"] < 32.5e-3 and m["rms_change_m"] > 0
+    new2, m2 = update_iteration(new, GRID, _wear(2.0), MISSION, iteration=1, max_iterations=3, previous_metrics=m)
+    # twice the mission wear: half the distance for the same 0.1 mm step
+    assert m2["step_distance_m"] == pytest.approx(0.5 * m["step_distance_m"], rel=0.05)
+    assert m2["cumulative_distance_m"] == pytest.approx(m["cumulative_distance_m"] + m2["step_distance_m"])
+    assert m2["start_distance_m"] == pytest.approx(m["cumulative_distance_m"])
+    _, m3 = update_iteration(new2, GRID, _wear(), MISSION, iteration=2, max_iterations=3, previous_metrics=m2)
+    assert m3["status"] == "last-iteration"
+
+
+def test_distance_step(wheel):
+    _, m = update_iteration(wheel, GRID, _wear(), MISSION, iteration=0, max_iterations=2,
+                            config={"step_control": "distance", "distance_per_step_km": 100.0})
+    assert m["scale"] == pytest.approx(5.0) and m["step_distance_m"] == pytest.approx(100e3)
+    assert m["max_depth_m"] < 5 * 6e-7  # smoothed peak of five missions
+
+
+def _circle_y(centre_y, centre_z, radius, z, side):
+    return centre_y + side * math.sqrt(radius**2 - (z - centre_z) ** 2)
+
+
+def test_uniform_wear_moves_the_flange_metrics_as_the_offset_arcs_predict(wheel):
+    d = 1e-4
+    # uniform from -58 to 45 mm, fading out (raised cosine) within the worn zone: the Sd and qR points and the
+    # flange tip lie > 9 mm (10 sigma of the smoothing kernel) inside the uniform band
+    fade = np.clip(np.minimum(GRID + 0.0595, 0.0465 - GRID) / 1.5e-3, 0, 1)
+    band = 1e-6 * 0.5 * (1 - np.cos(np.pi * fade))
+    uniform = {"ws1_left": band, "ws1_right": band}
+    new, m = update_iteration(wheel, GRID, uniform, MISSION, iteration=0, max_iterations=2)
+    assert m["max_depth_m"] == pytest.approx(d, rel=1e-9)
+    # EN 13715 sections (reference/geometry.md, mm): D = concave R13 about (-26.210665, 16.446) holds the Sd
+    # point (10 mm above the taping line); F = convex R20 about (-58.558326413, 8.834924130) holds the qR point
+    # (2 mm below the flange tip); the tip arc G is R12. A uniform normal wear d offsets each arc concentrically
+    # (R13 -> 13 + d, R20 -> 20 - d) and lowers the tip by d and the taping line by d / cos(tread slope).
+    dm = d * 1e3
+    drop0 = dm * math.sqrt(1 + 3.358537058e-2**2)  # tread slope at y = 0: -BB
+    sd_old = _circle_y(-26.210665, 16.446, 13.0, 10.0, -1)
+    sd_new = _circle_y(-26.210665, 16.446, 13.0 + dm, 10.0 - drop0, -1)
+    q_old = _circle_y(-58.558326413, 8.834924130, 20.0, 26.0, +1)
+    q_new = _circle_y(-58.558326413, 8.834924130, 20.0 - dm, 26.0 - dm, +1)
+    base = flange_metrics_si(wheel)  # the new S1002's own values (32.5, 28, 10.79 mm)
+    assert m["Sd_m"] * 1e3 == pytest.approx(base["Sd_m"] * 1e3 + (sd_new - sd_old), abs=1e-3)
+    assert m["qR_m"] * 1e3 == pytest.approx(base["qR_m"] * 1e3 + (sd_new - q_new) - (sd_old - q_old), abs=1e-3)
+    assert m["Sh_m"] * 1e3 == pytest.approx(base["Sh_m"] * 1e3 + drop0 - dm, abs=1e-3)
+    assert sd_new - sd_old == pytest.approx(-0.0579, abs=1e-4)  # the flange thins: Sd falls by d tan(alpha/2)
+
+
+def test_an_impossible_step_is_unstable_and_passes_the_profile_on(wheel):
+    notch = {"ws1_left": np.where(np.abs(GRID + 0.039) < 0.2e-3, 1e-6, 0.0)}
+    notch["ws1_right"] = notch["ws1_left"]
+    cfg = {"smoothing_cutoff_mm": 0.05, "max_depth_per_step_mm": 1.0}  # no smoothing, 1 mm: the face folds
+    new, m = update_iteration(wheel, GRID, notch, MISSION, iteration=0, max_iterations=3, config=cfg)
+    assert m["status"] == "unstable" and not m["valid"]
+    assert "folds" in m["reason"] or "self-intersects" in m["reason"]
+    assert m["step_distance_m"] == 0.0 and m["cumulative_distance_m"] == 0.0
+    assert m["stopped_at_iteration"] == 0
+    np.testing.assert_array_equal(new.z, wheel.z)
+    # the next iteration passes through, whatever its wear
+    same, m1 = update_iteration(new, GRID, _wear(), MISSION, iteration=1, max_iterations=3, previous_metrics=m,
+                                config=cfg)
+    assert same is new and m1["status"] == "stopped" and m1["stopped_at_iteration"] == 0
+    assert "cascade stopped at iteration 0" in m1["reason"]
+    _, m2 = pass_through(same, m1, 2)
+    assert m2["status"] == "stopped" and m2["stopped_at_iteration"] == 0 and m2["iteration"] == 2
+    assert m2["reason"] == m1["reason"]
+
+
+def test_the_same_config_gives_the_same_numbers(wheel):
+    _, a = update_iteration(wheel, GRID, _wear(), MISSION, iteration=0, max_iterations=2)
+    _, b = update_iteration(wheel, GRID, _wear(), MISSION, iteration=0, max_iterations=2)
+    assert a == b
+
+
+def test_limit_reached_stops_the_cascade(wheel):
+    _, m = update_iteration(wheel, GRID, _wear(), MISSION, iteration=0, max_iterations=4,
+                            config={"limits": {"Sd_min_mm": 32.499}})
+    assert m["status"] == "limit-reached" and m["limits_reached"] == ["Sd"]
+    with pytest.raises(ValueError, match="not a stop"):
+        pass_through(wheel, {"status": "continue"}, 1)
+    with pytest.raises(ValueError, match="iteration"):
+        update_iteration(wheel, GRID, _wear(), MISSION, iteration=4, max_iterations=4)
