@@ -14,7 +14,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -96,24 +95,29 @@ def tiny_run(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="session")
 def resumed_run(tmp_path_factory) -> Path:
-    """A second run of the tiny campaign, interrupted (SIGINT to the process group, as Ctrl-C does) once its
-    first contact table exists, i.e. before any simulation, then resumed with the same command."""
+    """A second run of the tiny campaign, interrupted once its first three jobs are done (the track, the
+    profiles and the first contact table: the shared simulation is then running) by SIGINT to its process
+    group, as Ctrl-C does, and resumed with the same command."""
     root = make_copy(tmp_path_factory.mktemp("run2"))
-    marker = root / RESULTS / "initial" / "contact_table.parquet"
     proc = subprocess.Popen(
         snakemake_cmd(), cwd=root, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
         start_new_session=True,
     )
-    deadline = time.monotonic() + TIMEOUT
-    while not marker.exists() and proc.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.2)
-    interrupted = proc.poll() is None
-    if interrupted:
-        os.killpg(proc.pid, signal.SIGINT)
-    out, _ = proc.communicate(timeout=120)
-    assert interrupted, f"the run ended before it could be interrupted:\n{out[-3000:]}"
+    seen = []
+    interrupted = False
+    assert proc.stdout is not None
+    for line in proc.stdout:
+        seen.append(line)
+        if re.match(r"^3 of \d+ steps", line):
+            os.killpg(proc.pid, signal.SIGINT)
+            interrupted = True
+            break
+    out, _ = proc.communicate(timeout=300)
+    log = "".join(seen) + out
+    assert interrupted, f"the run ended before it could be interrupted:\n{log[-3000:]}"
     assert proc.returncode != 0, "an interrupted snakemake must not report success"
     assert not (root / RESULTS / "summary" / "metrics.csv").exists()
+    assert not (root / RESULTS / "global" / "iter_000" / "metrics.json").exists()
     run_snakemake(root)  # resume: the same command
     return root
 
@@ -215,8 +219,8 @@ def test_interrupted_run_resumes_to_the_same_numbers(tiny_run, resumed_run):
 
 
 def test_two_runs_give_identical_metrics_and_wear(tiny_run, resumed_run):
-    # The second run recomputed every simulation, wear and update (it was interrupted before the first
-    # simulation), so these are two independent computations of the same config.
+    # The second run recomputed every simulation, wear and update (it was interrupted during the first
+    # simulation, which restarts on resume), so these are two independent computations of the same config.
     for s in STRATEGIES:
         for i in range(N_ITER):
             rel = RESULTS / s / f"iter_{i:03d}"
