@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from wearlib.track import (
     DesignRules,
@@ -378,3 +380,77 @@ def test_csv_with_byte_order_mark_and_crlf(tmp_path):
     path.write_bytes(b"\xef\xbb\xbf" + body.encode())
     track = Track.from_csv(path)
     assert track.name == "mine" and track.speed[1] == 20.0
+
+
+# ---------------------------------------------------------------- symmetry, derived tracks, random layouts
+
+
+def test_reference_right_half_mirrors_left_half(ref):
+    c = ref.curves()
+    left, right = c.iloc[:19].reset_index(drop=True), c.iloc[19:].reset_index(drop=True)
+    for col in ("radius_m", "cant_m", "speed_mps"):
+        np.testing.assert_allclose(right[col], left[col], rtol=1e-12)
+    np.testing.assert_allclose(right["end_m"] - right["start_m"], left["end_m"] - left["start_m"], rtol=1e-12)
+    # sample the same point in curve i and curve i + 19: opposite curvature, same cant and speed
+    offset = right["start_m"] - left["start_m"]
+    x = (left["start_m"] + left["end_m"]) * 0.5
+    kl, hl, vl = ref.at(x.to_numpy())
+    kr, hr, vr = ref.at((x + offset).to_numpy())
+    np.testing.assert_allclose(kr, -kl, rtol=1e-12)
+    np.testing.assert_allclose(hr, hl, rtol=1e-12)
+    np.testing.assert_allclose(vr, vl, rtol=1e-12)
+
+
+def test_mirrored_and_section(ref):
+    left = constant_curve(300.0, 200.0)
+    right = constant_curve(300.0, 200.0, direction="right")
+    mirror = left.mirrored()
+    np.testing.assert_array_equal(mirror.curvature, right.curvature)
+    np.testing.assert_array_equal(mirror.cant, right.cant)
+    assert mirror.roll_angle_at(left.end) == pytest.approx(-left.roll_angle_at(left.end))
+    row = ref.curves().iloc[1]
+    part = ref.section(row.start_m - 100.0, row.end_m + 100.0)
+    assert part.start == row.start_m - 100.0 and part.end == row.end_m + 100.0
+    x = np.linspace(part.start, part.end, 777)
+    for a, b in zip(part.at(x), ref.at(x)):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-15)
+    assert part.duration == pytest.approx(ref.time_at(part.end) - ref.time_at(part.start), rel=1e-12)
+    with pytest.raises(TrackError, match="section"):
+        ref.section(100.0, 30_000.0)
+
+
+def test_constant_curve_matches_reference_design(ref):
+    """The dynamics' steady-curving test curve has the reference track's speed and cant for R = 300 m."""
+    row = ref.curves().iloc[1]
+    curve = constant_curve(300.0, 500.0)
+    (c,) = curve.curves().itertuples()
+    assert c.speed_mps == pytest.approx(row.speed_mps) and c.cant_m == pytest.approx(row.cant_m)
+    assert c.circular_start_m - c.start_m == pytest.approx(row.circular_start_m - row.start_m)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    radii=st.lists(st.integers(min_value=150, max_value=4000), min_size=1, max_size=6),
+    circular=st.floats(min_value=20.0, max_value=400.0),
+    total=st.floats(min_value=2_000.0, max_value=30_000.0),
+    a_max=st.floats(min_value=0.2, max_value=1.0),
+)
+def test_random_layouts_respect_the_limits_or_refuse(radii, circular, total, a_max):
+    rules = DesignRules(max_acceleration=a_max)
+    try:
+        track = reference_track(rules, radii=[float(r) for r in radii], circular_length=circular, total_length=total)
+    except TrackError as exc:
+        assert "do not fit" in str(exc)
+        return
+    assert track.end == total
+    c = track.curves()
+    assert len(c) == 2 * len(radii)
+    v, h, r = c["speed_mps"].to_numpy(), c["cant_m"].to_numpy(), c["radius_m"].to_numpy()
+    assert np.all(v**2 / r - G * h / S0 <= 0.6 + 1e-9) and np.all(v <= V_MAX * (1 + 1e-12))
+    s = np.union1d(track.s, np.linspace(0.0, total, 4001))
+    k, hh, vv = track.at(s)
+    assert np.all(np.abs(0.5 * np.diff(vv**2) / np.diff(s)) <= a_max * (1 + 1e-9))
+    assert np.all(np.abs(np.diff(hh)) / np.diff(s) <= 1e-3 * (1 + 1e-9))
+    for row in c.itertuples():
+        inside = (s >= row.start_m) & (s <= row.end_m)
+        assert np.ptp(vv[inside]) <= 1e-9 * row.speed_mps

@@ -266,6 +266,28 @@ class Track:
         out = np.minimum(self._s[seg] + v1 * tau + 0.5 * acc * tau**2, self._s[seg + 1])
         return float(out) if np.ndim(out) == 0 else out
 
+    # ------------------------------------------------------------------ derived tracks
+    def mirrored(self, name: str | None = None) -> Track:
+        """The mirror image (left-hand curves become right-hand ones): curvature negated; cant, being the
+        outer rail's height, and speed unchanged."""
+        return Track(self._s, -self._curvature, self._cant, self._speed,
+                     name=f"{self.name} mirrored" if name is None else name, rail_distance=self.rail_distance,
+                     source=f"{self.name} mirrored")  # fmt: skip
+
+    def section(self, start: float, end: float, name: str | None = None) -> Track:
+        """The part ``start`` ... ``end`` (m) of the track, positions unchanged (s still runs along the line)."""
+        if not (self.start <= start < end <= self.end):
+            raise TrackError(
+                f"track {self.name!r}: section {start!r} ... {end!r} m; expected "
+                f"{self.start} <= start < end <= {self.end}"
+            )
+        inner = (self._s > start) & (self._s < end)
+        s = np.concatenate([[start], self._s[inner], [end]])
+        k, h, _ = self.at(s)
+        v = np.sqrt(np.interp(s, self._s, self._v2))
+        label = f"{self.name} {start:g}-{end:g} m" if name is None else name
+        return Track(s, k, h, v, name=label, rail_distance=self.rail_distance, source=label)
+
     # ------------------------------------------------------------------ curves
     def curves(self) -> pd.DataFrame:
         """One row per curve (a maximal run of non-zero curvature of one sign), in order along s.
