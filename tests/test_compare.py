@@ -1,0 +1,81 @@
+"""The strategy comparison (seed paper Figures 2-3): areas relative to local-three, global peaks at patch-count
+changes, output tables and figures."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from wearlib.wear.compare import compare_strategies, write_comparison
+from wearlib.wear.synthetic import uniform_contacts
+
+PROFILE_Y = np.linspace(-0.07, 0.06, 131)
+N_STEPS = 120
+JUMP = 60  # the sample at which a second, small flange patch appears for one step
+
+
+def _series() -> pd.DataFrame:
+    """A tread patch on ws1 left at every step; at step JUMP a second, tiny, very loaded patch appears (the
+    situation of the paper's section 3: small area, pressure in the Seizure regime, small creepage)."""
+    t = np.arange(N_STEPS) * 1e-3
+    tread = uniform_contacts(N_STEPS, t=t, V=20.0, xi=2e-3 + 1e-4 * np.sin(t * 300), eta=5e-4, y_wheel=0.002,
+                             delta=0.03, N=50e3)  # fmt: skip
+    flange = uniform_contacts(1, t=t[[JUMP]], V=20.0, xi=2e-3, eta=5e-4, patch=1, y_wheel=-0.03, delta=1.1,
+                              N=10e3, a=1e-3, b=1e-3, y_rail=-0.03)  # fmt: skip
+    return pd.concat([tread, flange]).sort_values(["t", "patch"]).reset_index(drop=True)
+
+
+@pytest.fixture(scope="module")
+def comparison():
+    return compare_strategies(_series(), PROFILE_Y, None, peak_window=21)
+
+
+def test_areas_relative_to_local_three(comparison):
+    areas = comparison.areas
+    assert list(areas.index) == ["global", "local-three", "local-original", "local-linear", "local-squared"]
+    assert areas.loc["local-three", "area_relative"] == 1.0
+    assert (areas["area_m2"] > 0).all() and (areas["seconds"] > 0).all()
+    for s in areas.index:
+        assert areas.loc[s, "area_m2"] == pytest.approx(comparison.results[s].area["ws1_left"], rel=1e-12)
+    assert list(comparison.depth.columns[:2]) == ["y_m", "y_mm"]
+
+
+def test_global_peak_at_patch_change_and_no_local_peak(comparison):
+    peaks = comparison.peaks
+    t_jump = JUMP * 1e-3
+    assert len(peaks) == 1, peaks
+    row = peaks.iloc[0]
+    assert row["t"] == pytest.approx(t_jump) and row["wheel"] == "ws1_left"
+    assert row["n_patches"] == 2 and row["patches_changed"]
+    assert row["global_ratio"] > 5.0
+    assert not row["local_peak"] and row["local_ratio"] < 2.0
+    # the peak comes from the Seizure zone of the small patch (zone index 3 of Table 1), the tread is Mild 1
+    series = _series()
+    zones = comparison.results["global"].sample_zone
+    assert set(zones[series["patch"].to_numpy() == 1]) == {3} and set(zones[series["patch"].to_numpy() == 0]) == {0}
+
+
+def test_outputs(tmp_path, comparison):
+    from wearlib.report.wear import plot_global_vs_local, plot_local_strategies, plot_wear_depth
+
+    paths = [tmp_path / "areas.csv", tmp_path / "peaks.csv", tmp_path / "depth.csv"]
+    write_comparison(comparison, *paths)
+    areas = pd.read_csv(paths[0], comment="#", index_col=0)
+    assert areas.loc["local-three", "area_relative"] == 1.0
+    assert len(pd.read_csv(paths[1], comment="#")) == 1
+    assert "local-squared" in pd.read_csv(paths[2], comment="#").columns
+    for fn, name in ((plot_global_vs_local, "fig2.png"), (plot_local_strategies, "fig3.png")):
+        out = fn(comparison, tmp_path / name)
+        assert out.stat().st_size > 10_000
+    res = comparison.results["global"]
+    assert plot_wear_depth(res.grid, res.depth, tmp_path / "w.svg").stat().st_size > 1000
+
+
+def test_bad_arguments():
+    from wearlib.wear import WearError
+
+    with pytest.raises(WearError, match="unknown strategies"):
+        compare_strategies(_series(), PROFILE_Y, strategies=["global", "local-five"])
+    with pytest.raises(WearError, match="wheel 'ws2_left' has no contacts"):
+        compare_strategies(_series().iloc[:5], PROFILE_Y, strategies=["global", "local-three"], wheel="ws2_left")

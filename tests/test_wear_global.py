@@ -1,0 +1,164 @@
+"""Global Archard wear: seed paper eqs. (1)-(2), zone per patch, bookkeeping of passes, mass balance, symmetry."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy.integrate import trapezoid
+
+from wearlib.wear import compute_wear
+from wearlib.wear.accumulate import semi_ellipse_depth
+from wearlib.wear.synthetic import uniform_contacts
+
+PROFILE_Y = np.linspace(-0.07, 0.06, 131)  # a wheel profile's lateral range (m)
+H = 2.6e9  # default hardness
+K_MILD, K_SEVERE, K_SEIZURE = 1.43e-4, 1.0e-3, 1.0e-2  # seed paper Table 1
+
+
+def test_eq2_integrates_to_volume_over_circumference():
+    b, volume, r, delta = 5e-3, 3.0e-9, 0.46, 0.4
+    y = np.linspace(-b, b, 400001)  # patch lateral coordinate
+    depth = semi_ellipse_depth(y, b, volume, r, delta)
+    expected = volume / (2 * math.pi * r)
+    # radial depth over the profile's lateral axis y cos(delta) ...
+    assert trapezoid(depth, y * math.cos(delta)) == pytest.approx(expected, rel=1e-6)
+    # ... and the normal depth (x cos(delta)) over the patch (arc-length) coordinate
+    assert trapezoid(depth * math.cos(delta), y) == pytest.approx(expected, rel=1e-6)
+    assert depth.max() == pytest.approx(2 / (math.pi * b) * volume / (2 * math.pi * r * math.cos(delta)), rel=1e-12)
+
+
+def _hand_volume(k, N, V, xi, eta, dt):
+    """Seed paper eq. (1) before the 1/2: k N d_s / H, d_s = V sqrt(xi^2 + eta^2) dt."""
+    return k * N * V * math.hypot(xi, eta) * dt / H
+
+
+def test_single_sample_by_hand():
+    delta, y_c, r = 0.3, 0.004, 0.46
+    df = uniform_contacts(1, V=20.0, xi=0.004, eta=-0.003, N=50e3, a=6e-3, b=5e-3, dt=2e-3, delta=delta,
+                          y_wheel=y_c, r=r)  # v_s = 0.1 m/s, p_mean / H = 0.204: Mild 1
+    res = compute_wear(df, "global", PROFILE_Y)
+    total = _hand_volume(K_MILD, 50e3, 20.0, 0.004, -0.003, 2e-3)
+    assert res.total_volume["ws1_left"] == pytest.approx(total, rel=1e-12)
+    assert res.volume["ws1_left"] == pytest.approx(0.5 * total, rel=1e-12)
+    area = 0.5 * total / (2 * math.pi * r)
+    assert res.area["ws1_left"] == pytest.approx(area, rel=1e-12)
+    h = res.grid_step
+    d = res.depth["ws1_left"].to_numpy()
+    assert res.depth_radial["ws1_left"].sum() * h == pytest.approx(area, rel=1e-9)
+    assert d.sum() * h == pytest.approx(area * math.cos(delta), rel=1e-9)
+    # semi-ellipse centred on the contact point, half-width b cos(delta), peak 2 A / (pi b) (eq. 2, normal)
+    assert (d * res.grid).sum() / d.sum() == pytest.approx(y_c, abs=1e-7)
+    support = res.grid[d > 0]
+    half = 5e-3 * math.cos(delta)
+    assert support.min() >= y_c - half - h and support.max() <= y_c + half + h
+    assert d.max() == pytest.approx(2 * area / (math.pi * 5e-3), rel=0.01)
+    assert res.zone_share["mild1"] == 1.0
+    assert res.rail_volume["left"] == pytest.approx(0.5 * total, rel=1e-12) and res.rail_volume["right"] == 0.0
+
+
+@pytest.mark.parametrize(
+    "xi, a, b, zone, k",
+    [
+        (0.015, 6e-3, 5e-3, "severe", K_SEVERE),  # v_s = 0.3 m/s
+        (0.04, 6e-3, 5e-3, "mild2", K_MILD),  # v_s = 0.8 m/s
+        (0.004, 1e-3, 1e-3, "seizure", K_SEIZURE),  # p_mean = 15.9 GPa > 0.8 H
+    ],
+)
+def test_one_zone_per_patch(xi, a, b, zone, k):
+    df = uniform_contacts(1, V=20.0, xi=xi, a=a, b=b, N=50e3)
+    res = compute_wear(df, "global", PROFILE_Y)
+    assert res.zone_share[zone] == 1.0
+    assert res.total_volume.iloc[0] == pytest.approx(_hand_volume(k, 50e3, 20.0, xi, 0.0, 1e-3), rel=1e-12)
+
+
+@pytest.mark.parametrize("strategy", ["global", "local-three"])
+def test_depth_scales_with_passes(strategy):
+    """Depth over a sample = depth per revolution x V dt / (2 pi r): linear in dt, inverse in r."""
+    base = dict(V=2.0, xi=0.05, eta=0.0, N=40e3)
+    ref = compute_wear(uniform_contacts(1, **base), strategy, PROFILE_Y)
+    longer = compute_wear(uniform_contacts(1, dt=2e-3, **base), strategy, PROFILE_Y)
+    bigger = compute_wear(uniform_contacts(1, r=0.92, **base), strategy, PROFILE_Y)
+    d = ref.depth["ws1_left"].to_numpy()
+    assert d.max() > 0
+    np.testing.assert_allclose(longer.depth["ws1_left"].to_numpy(), 2 * d, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(bigger.depth["ws1_left"].to_numpy(), 0.5 * d, rtol=1e-12, atol=0)
+    assert bigger.volume.iloc[0] == pytest.approx(ref.volume.iloc[0], rel=1e-12)
+    # per revolution: the volume of one wheel turn, dt_rev = 2 pi r / V, spread over the circumference
+    revolution = compute_wear(uniform_contacts(1, dt=2 * math.pi * 0.46 / 2.0, **base), strategy, PROFILE_Y)
+    passes = 2.0 * 1e-3 / (2 * math.pi * 0.46)
+    np.testing.assert_allclose(d, passes * revolution.depth["ws1_left"].to_numpy(), rtol=1e-12, atol=0)
+
+
+def test_global_slip_with_spin_option():
+    kw = dict(V=20.0, xi=0.003, eta=0.002, phi=1.5, a=6e-3, b=5e-3)
+    plain = compute_wear(uniform_contacts(1, **kw), "global", PROFILE_Y)
+    spin = compute_wear(uniform_contacts(1, **kw), "global", PROFILE_Y, {"global_slip": "creepage_and_spin"})
+    ratio = math.sqrt(0.003**2 + 0.002**2 + 1.5**2 * (6e-3**2 + 5e-3**2) / 4) / math.hypot(0.003, 0.002)
+    assert spin.total_volume.iloc[0] / plain.total_volume.iloc[0] == pytest.approx(ratio, rel=1e-12)
+
+
+def _mixed_series() -> pd.DataFrame:
+    n = 6
+    return uniform_contacts(
+        n, V=np.linspace(10, 30, n), xi=np.linspace(-4e-3, 6e-3, n), eta=np.linspace(3e-3, -2e-3, n),
+        phi=np.linspace(-1.0, 1.5, n), y_wheel=np.linspace(-0.006, 0.008, n), y_rail=np.linspace(-0.01, 0.01, n),
+        delta=np.linspace(0.02, 0.6, n), N=np.linspace(20e3, 70e3, n), b=np.linspace(3e-3, 6e-3, n),
+        side=np.array(["left", "right"] * 3), wheelset=np.array([1, 1, 2, 2, 1, 1]),
+        t=np.repeat([0.0, 1e-3, 2e-3], 2),
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize("strategy", ["global", "local-three", "local-linear"])
+def test_mass_balance(strategy):
+    """Wheel + rail volume from the deposited grids = total Archard volume (and the hand value for global)."""
+    df = _mixed_series()
+    res = compute_wear(df, strategy, PROFILE_Y)
+    h = res.grid_step
+    r = 0.46
+    wheel_from_grid = res.depth_radial.sum().sum() * h * 2 * math.pi * r
+    rail_from_grid = res.rail_depth_radial.sum().sum() * h * res.track_length
+    total = res.total_volume.sum()
+    assert total > 0
+    assert wheel_from_grid + rail_from_grid == pytest.approx(total, rel=1e-9)
+    assert wheel_from_grid == pytest.approx(0.5 * total, rel=1e-9)
+    assert res.volume.sum() + res.rail_volume.sum() == pytest.approx(total, rel=1e-12)
+    assert res.track_length == pytest.approx((df["V"] * df["dt"]).iloc[::2].sum(), rel=1e-12)
+    assert res.area.to_numpy() == pytest.approx((res.depth_radial.sum() * h).to_numpy(), rel=1e-12)
+    sample_area = pd.Series(res.sample_volume / (2 * math.pi * r)).groupby(
+        [f"ws{w}_{s}" for w, s in zip(df["wheelset"], df["side"])]).sum()  # fmt: skip
+    assert res.area.sort_index().to_numpy() == pytest.approx(sample_area.sort_index().to_numpy(), rel=1e-9)
+    if strategy == "global":
+        hand = sum(
+            _hand_volume(K_MILD if V * math.hypot(x, e) < 0.2 else K_SEVERE, N, V, x, e, 1e-3)
+            for V, x, e, N in zip(df["V"], df["xi"], df["eta"], df["N"])
+        )
+        assert total == pytest.approx(hand, rel=1e-12)
+
+
+@pytest.mark.parametrize("strategy", ["global", "local-three", "local-original"])
+def test_mirrored_series_give_mirrored_wear(strategy):
+    symmetric = np.linspace(-0.03, 0.03, 61)
+    df = _mixed_series()
+    res = compute_wear(df, strategy, symmetric)
+    # swapping left and right swaps the wheels
+    swapped = df.assign(side=np.where(df["side"] == "left", "right", "left"))
+    res_sw = compute_wear(swapped, strategy, symmetric)
+    for ws in (1, 2):
+        np.testing.assert_array_equal(res_sw.depth[f"ws{ws}_left"], res.depth[f"ws{ws}_right"])
+    # reflecting the lateral axis (y -> -y: eta, phi, y_wheel, y_rail change sign) mirrors the distribution
+    reflected = df.assign(eta=-df["eta"], phi=-df["phi"], y_wheel=-df["y_wheel"], y_rail=-df["y_rail"])
+    res_rf = compute_wear(reflected, strategy, symmetric)
+    assert np.allclose(res.grid, -res.grid[::-1])
+    scale = res.depth.to_numpy().max()
+    np.testing.assert_allclose(res_rf.depth.to_numpy(), res.depth.to_numpy()[::-1], rtol=1e-9, atol=1e-9 * scale)
+    np.testing.assert_allclose(res_rf.rail_depth.to_numpy(), res.rail_depth.to_numpy()[::-1], rtol=1e-9,
+                               atol=1e-9 * res.rail_depth.to_numpy().max())  # fmt: skip
+    if strategy != "global":
+        # spin makes the local distribution asymmetric across the patch: the reflection test is not trivial
+        one = compute_wear(df.iloc[[0]], strategy, symmetric).depth["ws1_left"].to_numpy()
+        centre = df["y_wheel"].iloc[0]
+        weight = (one * (res.grid - centre)).sum() / one.sum()
+        assert abs(weight) > 1e-5
