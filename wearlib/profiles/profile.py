@@ -115,7 +115,8 @@ def validate_points(
         raise ProfileError(
             source, _where(i, ln),
             f"the profile intersects itself: segment {_where(i, ln)} to point {i + 1} touches segment "
-            f"{_where(j, ln)} to point {j + 1} near y = {ya[j] * 1e3:.6g} mm; expected a simple curve",
+            f"{_where(j, ln)} to point {j + 1} near y = {ya[j] * 1e3:.6g} mm; expected a simple curve with y "
+            "strictly increasing (points out of order?)",
         )
     dy = np.diff(ya)
     if np.all(dy < 0):

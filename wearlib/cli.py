@@ -1,0 +1,188 @@
+"""The ``wearlib`` command (also ``python -m wearlib``).
+
+Subcommands live in one registry: each is a function ``cmd_<name>(args) -> int`` registered with
+``@command(name, help, configure)``, where ``configure(parser)`` adds its arguments. To add a command, write
+those two functions and decorate; ``main`` builds the argparse subparsers from the registry.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from wearlib import __version__
+
+Handler = Callable[[argparse.Namespace], int]
+Configure = Callable[[argparse.ArgumentParser], None]
+
+
+@dataclass(frozen=True)
+class Command:
+    """One registered subcommand."""
+
+    name: str
+    help: str
+    configure: Configure
+    handler: Handler
+
+
+COMMANDS: dict[str, Command] = {}
+
+
+def command(name: str, help: str, configure: Configure) -> Callable[[Handler], Handler]:
+    """Register ``handler`` as subcommand ``name`` (its arguments added by ``configure``)."""
+
+    def deco(handler: Handler) -> Handler:
+        if name in COMMANDS:
+            raise RuntimeError(f"wearlib command {name!r} registered twice")
+        COMMANDS[name] = Command(name, help, configure, handler)
+        return handler
+
+    return deco
+
+
+def _error(message: str) -> int:
+    print(f"wearlib: error: {message}", file=sys.stderr)
+    return 1
+
+
+def _profile_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--kind", choices=("wheel", "rail"), default=None, help="expected kind (checked against the file)")
+    p.add_argument(
+        "--inclination", type=float, default=None,
+        help="slope at which a rail file's points are stored (e.g. 0.025 for 1:40); default: as the file says, else 0",
+    )
+
+
+# ------------------------------------------------------------------------------------------ profile-metrics
+def _configure_profile_metrics(p: argparse.ArgumentParser) -> None:
+    p.add_argument("file", type=Path, help="profile file (.csv, .prw, .prr)")
+    _profile_args(p)
+    p.add_argument("--json", action="store_true", help="print the result as JSON (values in mm)")
+
+
+@command("profile-metrics", "validate a profile file and print its flange metrics Sd, Sh, qR (mm)",
+         _configure_profile_metrics)
+def cmd_profile_metrics(args: argparse.Namespace) -> int:
+    """Read and validate FILE; for a wheel print Sd, Sh, qR, flange angle and the wear-limit verdict."""
+    import numpy as np
+
+    from wearlib.profiles import ProfileError, flange_angle, flange_metrics, limit_violations, read_profile
+
+    try:
+        profile = read_profile(args.file, args.kind, inclination=args.inclination)
+        result: dict[str, object] = {
+            "file": str(args.file),
+            "kind": profile.kind,
+            "points": len(profile),
+            "y_range_mm": [round(float(profile.y[0]) * 1e3, 6), round(float(profile.y[-1]) * 1e3, 6)],
+            "validation": "OK",
+        }
+        if profile.kind == "rail":
+            result["inclination"] = profile.inclination
+        if profile.is_wheel:
+            m = flange_metrics(profile)
+            result.update(
+                Sd_mm=m.Sd * 1e3, Sh_mm=m.Sh * 1e3, qR_mm=m.qR * 1e3,
+                flange_angle_deg=float(np.degrees(flange_angle(profile))),
+                limits=limit_violations(m) or "within",
+            )
+    except ProfileError as exc:
+        return _error(f"{exc} (validation: FAILED)")
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    print(f"file: {result['file']}")
+    print(f"kind: {profile.kind}, {len(profile)} points, y {profile.y[0] * 1e3:.3f} ... {profile.y[-1] * 1e3:.3f} mm"
+          + (f", stored inclination {profile.inclination:g}" if profile.kind == "rail" else ""))
+    print("validation: OK")
+    if profile.is_wheel:
+        print(f"Sd = {result['Sd_mm']:.3f} mm")
+        print(f"Sh = {result['Sh_mm']:.3f} mm")
+        print(f"qR = {result['qR_mm']:.3f} mm")
+        print(f"flange angle = {result['flange_angle_deg']:.2f} deg")
+        lim = result["limits"]
+        print("limits (Sd >= 22 mm, Sh <= 36 mm, qR >= 6.5 mm): "
+              + (lim if isinstance(lim, str) else "EXCEEDED: " + "; ".join(lim)))
+    else:
+        print("flange metrics: not applicable to a rail profile")
+    return 0
+
+
+# ------------------------------------------------------------------------------------------ convert
+def _configure_convert(p: argparse.ArgumentParser) -> None:
+    p.add_argument("input", type=Path, help="profile file to read (.csv, .prw, .prr)")
+    p.add_argument("output", type=Path, help="profile file to write (.csv, .prw for a wheel, .prr for a rail)")
+    _profile_args(p)
+    p.add_argument("--deincline", action="store_true", help="write a rail stored inclined as drawn")
+
+
+@command("convert", "convert a profile between wearlib CSV and SIMPACK .prw/.prr", _configure_convert)
+def cmd_convert(args: argparse.Namespace) -> int:
+    """Read INPUT (validated), write OUTPUT in the format of its extension."""
+    from wearlib.profiles import ProfileError, read_profile, write_profile
+
+    try:
+        profile = read_profile(args.input, args.kind, inclination=args.inclination)
+        if args.deincline and profile.kind == "rail":
+            profile = profile.deinclined()
+        write_profile(profile, args.output)
+    except ProfileError as exc:
+        return _error(str(exc))
+    print(f"wrote {args.output} ({profile.kind}, {len(profile)} points)")
+    return 0
+
+
+# ------------------------------------------------------------------------------------------ make-profiles
+def _configure_make_profiles(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out", type=Path, default=Path("profiles"), help="output folder (default: profiles)")
+
+
+GENERATED = ("wheel/S1002.csv", "wheel/S1002.prw", "rail/UIC60.csv", "rail/UIC60.prr")
+
+
+def make_profiles(out: Path) -> list[Path]:
+    """Write the generated profile files (GENERATED) under ``out``; return their paths."""
+    from wearlib.profiles import s1002, uic60, write_profile
+
+    wheel, rail = s1002(), uic60()
+    written = []
+    for rel in GENERATED:
+        written.append(write_profile(wheel if rel.startswith("wheel/") else rail, out / rel))
+    return written
+
+
+@command("make-profiles", "write the generated S1002 and UIC60 files (CSV and SIMPACK)", _configure_make_profiles)
+def cmd_make_profiles(args: argparse.Namespace) -> int:
+    """Generate profiles/wheel/S1002.{csv,prw} and profiles/rail/UIC60.{csv,prr}."""
+    for path in make_profiles(args.out):
+        print(f"wrote {path}")
+    return 0
+
+
+# ------------------------------------------------------------------------------------------ entry point
+def build_parser() -> argparse.ArgumentParser:
+    """The argparse parser with one subparser per registered command."""
+    parser = argparse.ArgumentParser(prog="wearlib", description="wearlib: railway wheel profile wear prediction")
+    parser.add_argument("--version", action="version", version=f"wearlib {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for cmd in COMMANDS.values():
+        p = sub.add_parser(cmd.name, help=cmd.help, description=cmd.help)
+        cmd.configure(p)
+        p.set_defaults(_handler=cmd.handler)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``wearlib`` command; return the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    handler = getattr(args, "_handler", None)
+    if handler is None:
+        parser.print_help(sys.stderr)
+        return 2
+    return int(handler(args))
