@@ -76,8 +76,9 @@ def curve_speed(radius, rules: DesignRules | None = None):
     """Speed of a curve (m/s): min(v_max, sqrt(R (a_nc_max + g h_max / s0))), vectorised; R > 0."""
     rules = rules or DesignRules()
     radius = np.asarray(radius, dtype=np.float64)
-    if np.any(~np.isfinite(radius) | (radius <= 0.0)):
-        raise TrackError(f"curve radius {radius!r}: expected finite radii > 0 m")
+    bad = ~np.isfinite(radius) | (radius <= 0.0)
+    if np.any(bad):
+        raise TrackError(f"curve radius {float(radius[bad].ravel()[0])!r} m: expected finite radii > 0 m")
     v_cant = np.sqrt(radius * (rules.a_nc_max + rules.g * rules.cant_max / rules.rail_distance))
     return np.minimum(rules.v_max, v_cant)
 

@@ -55,6 +55,14 @@ def _row_text(row: int, line_offset: int | None) -> str:
     return f"row {row}" if line_offset is None else f"row {row} (line {row + line_offset} of the file)"
 
 
+_CSV_OF = {"s": "s_m", "curvature": "curvature_1pm", "cant": "cant_mm", "speed": "speed_kmh"}
+
+
+def _field(label: str, line_offset: int | None) -> str:
+    """How an error names a field: 'speed', or 'speed' (column 'speed_kmh') when reading a CSV."""
+    return f"'{label}'" if line_offset is None else f"'{label}' (column '{_CSV_OF[label]}')"
+
+
 class Track:
     """Curvature (1/m, left > 0), cant (m, outer rail raised > 0) and speed (m/s) at nodes over s (m)."""
 
@@ -89,13 +97,17 @@ class Track:
             bad = ~np.isfinite(x)
             if bad.any():
                 i = int(np.flatnonzero(bad)[0])
-                raise TrackError(f"{source}: '{label}' {_row_text(i, _line_offset)}: {x[i]!r}; expected a finite value")
+                raise TrackError(
+                    f"{source}: {_field(label, _line_offset)} {_row_text(i, _line_offset)}: {float(x[i])!r}; "
+                    "expected a finite value"
+                )
         sv, kv, hv, vv = arrays["s"], arrays["curvature"], arrays["cant"], arrays["speed"]
         step = np.diff(sv)
         if np.any(step <= 0.0):
             i = int(np.flatnonzero(step <= 0.0)[0]) + 1
             raise TrackError(
-                f"{source}: 's' {_row_text(i, _line_offset)}: {sv[i]!r} m after {sv[i - 1]!r} m; "
+                f"{source}: {_field('s', _line_offset)} {_row_text(i, _line_offset)}: {float(sv[i])!r} m after "
+                f"{float(sv[i - 1])!r} m; "
                 "expected strictly increasing positions"
             )
         checks = (
@@ -111,14 +123,15 @@ class Track:
             if not ok.all():
                 i = int(np.flatnonzero(~ok)[0])
                 raise TrackError(
-                    f"{source}: '{label}' {_row_text(i, _line_offset)}: {x[i]!r} {unit} at s = {sv[i]!r} m; "
+                    f"{source}: {_field(label, _line_offset)} {_row_text(i, _line_offset)}: {float(x[i])!r} {unit} "
+                    f"at s = {float(sv[i])!r} m; "
                     f"expected {expected}"
                 )
         flips = (kv[:-1] * kv[1:] < 0.0) & ((hv[:-1] != 0.0) | (hv[1:] != 0.0))
         if flips.any():
             i = int(np.flatnonzero(flips)[0])
             raise TrackError(
-                f"{source}: the curvature changes sign between s = {sv[i]!r} and {sv[i + 1]!r} m with cant "
+                f"{source}: the curvature changes sign between s = {float(sv[i])!r} and {float(sv[i + 1])!r} m with cant "
                 "on either side; expected a node with curvature 0 and cant 0 where a reverse curve changes hand"
             )
         if not (math.isfinite(rail_distance) and rail_distance > 0.0 and rail_distance > np.abs(hv).max()):
@@ -207,7 +220,7 @@ class Track:
             if np.any(outside):
                 bad = x[outside].ravel()[0]
                 raise TrackError(
-                    f"track {self.name!r}: position s = {bad!r} m lies outside {self.start} ... {self.end} m "
+                    f"track {self.name!r}: position s = {float(bad)!r} m lies outside {self.start} ... {self.end} m "
                     "(pass extrapolate=True to continue the end values)"
                 )
         return np.clip(x, self._s[0], self._s[-1])
