@@ -52,3 +52,43 @@ def test_against_manchester_points(manchester_profiles):
     S, F = -pts[:, 0], pts[:, 1]  # the file holds y = -S, z = F (mirror.y = 1)
     assert np.max(np.abs(s1002_F_mm(S) - F)) < 1e-5
     assert np.max(np.abs(s1002().z_at(S * 1e-3) * 1e3 - F)) < 1e-5
+
+
+def _formula_curvature(y_m: np.ndarray, continuous: bool = False) -> np.ndarray:
+    """Convex-positive curvature (1/m) of the wheel from central differences of the formula (h = 0.01 mm)."""
+    h, s = 1e-2, y_m * 1e3
+    f0, fp, fm = (s1002_F_mm(s + d, continuous) for d in (0.0, h, -h))
+    d1, d2 = (fp - fm) / (2 * h), (fp - 2 * f0 + fm) / h**2
+    return -d2 / (1 + d1**2) ** 1.5 * 1e3
+
+
+def test_curvature_follows_the_formula_away_from_the_joints():
+    from wearlib.profiles.s1002 import BREAKPOINTS_MM
+
+    p = s1002()
+    y = np.linspace(-0.0695, 0.0595, 4001)
+    far = np.all(np.abs(y[:, None] * 1e3 - BREAKPOINTS_MM[None, :]) > 0.3, axis=1)
+    k, kt = p.curvature_at(y[far]), _formula_curvature(y[far])
+    assert np.max(np.abs(k - kt)) < 0.05  # 1/m, against curvatures of 0 ... 83 1/m (R12 flange tip)
+    # flange root arc R13 (section D, concave) and flange tip arc R12 (section G, convex)
+    assert abs(p.curvature_at(-0.0368) + 1 / 0.013) < 0.05
+    assert abs(p.curvature_at(-0.055) - 1 / 0.012) < 0.05
+
+
+def test_continuous_variant_closes_the_steps():
+    from wearlib.profiles.s1002 import S_BC, S_CD, STEP_BC, STEP_CD
+
+    assert 3e-5 < STEP_BC < 4e-5 and 1.1e-4 < STEP_CD < 1.2e-4  # geometry.md: steps below 1.2e-4 mm
+    for b in (S_BC, S_CD):
+        left, right = s1002_F_mm([b + 1e-9, b - 1e-9], continuous=True)
+        assert abs(left - right) < 1e-8  # slope x 2e-9 mm
+    s = np.linspace(-34.99, -26.01, 500)
+    assert np.max(np.abs(s1002_F_mm(s, True) - s1002_F_mm(s))) <= STEP_CD + 1e-12
+    # no curvature oscillation at the joints: within 0.5 1/m of the formula's curvature, except within
+    # 0.03 mm of the joints, where the curvature of the standard profile itself jumps
+    p = s1002(continuous=True)
+    y = np.linspace(-0.0365, -0.0245, 2401)
+    y = y[(np.abs(y - S_BC * 1e-3) > 3e-5) & (np.abs(y - S_CD * 1e-3) > 3e-5)]
+    assert np.max(np.abs(p.curvature_at(y) - _formula_curvature(y, True))) < 0.5
+    # the exact variant does oscillate there (the reason for the option)
+    assert np.max(np.abs(s1002().curvature_at(y) - _formula_curvature(y))) > 5.0

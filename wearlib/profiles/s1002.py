@@ -40,8 +40,34 @@ CURVATURE_BREAKS_MM = np.array([S_AB, S_DE, S_EF, S_FG, S_GH])  # where F'' jump
 FLANGE_ANGLE = float(np.degrees(np.arctan(BE)))  # section E is the straight flange flank: atan(BE) = 70 deg
 
 
-def s1002_F_mm(S: ArrayLike) -> NDArray[np.float64]:
-    """F(S) in mm for S in mm (EN 13715 S1002, sections A-H of geometry.md); NaN outside -70 ... 60."""
+def _section_c(x: NDArray[np.float64]) -> NDArray[np.float64]:
+    # C: F = -AC - BC S - CC S^2 - DC S^3 - EC S^4 - FC S^5 - GC S^6 - HC S^7             (section C)
+    return -AC - BC * x - CC * x**2 - DC * x**3 - EC * x**4 - FC * x**5 - GC * x**6 - HC * x**7
+
+
+def _section_b(x: NDArray[np.float64]) -> NDArray[np.float64]:
+    # B: F = AB - BB S + CB S^2 - DB S^3 + EB S^4 - FB S^5 + GB S^6 - HB S^7 + IB S^8   (section B)
+    return AB - BB * x + CB * x**2 - DB * x**3 + EB * x**4 - FB * x**5 + GB * x**6 - HB * x**7 + IB * x**8
+
+
+def _section_d(x: NDArray[np.float64]) -> NDArray[np.float64]:
+    # D: F = AD - sqrt(BD^2 - (S + CD)^2)                        (section D, flange root arc R13)
+    return AD - np.sqrt(BD**2 - (x + CD) ** 2)
+
+
+# Steps of the published formulas at the C joints (mm): B(-26) - C(-26) and D(-35) - C(-35).
+STEP_BC = float(_section_b(np.array(S_BC)) - _section_c(np.array(S_BC)))
+STEP_CD = float(_section_d(np.array(S_CD)) - _section_c(np.array(S_CD)))
+
+
+def s1002_F_mm(S: ArrayLike, continuous: bool = False) -> NDArray[np.float64]:
+    """F(S) in mm for S in mm (EN 13715 S1002, sections A-H of geometry.md); NaN outside -70 ... 60.
+
+    The published coefficients leave steps of STEP_BC = 3.7e-5 mm at S = -26 and STEP_CD = 1.2e-4 mm at
+    S = -35 (geometry.md). ``continuous=True`` removes them by adding to section C the linear function that
+    closes both steps (at most 1.2e-4 mm; the slope changes by 9e-6): a smoother curvature at the joints, at
+    the price of departing from the formulas (and the Manchester file) by up to 1.2e-4 mm in section C.
+    """
     s = np.asarray(S, dtype=float)
     f = np.full(s.shape, np.nan)
     # A: F = AA - BA S                                           (EN 13715, section A)
@@ -49,15 +75,13 @@ def s1002_F_mm(S: ArrayLike) -> NDArray[np.float64]:
     f[m] = AA - BA * s[m]
     # B: F = AB - BB S + CB S^2 - DB S^3 + EB S^4 - FB S^5 + GB S^6 - HB S^7 + IB S^8   (section B)
     m = (s < S_AB) & (s >= S_BC)
-    x = s[m]
-    f[m] = AB - BB * x + CB * x**2 - DB * x**3 + EB * x**4 - FB * x**5 + GB * x**6 - HB * x**7 + IB * x**8
-    # C: F = -AC - BC S - CC S^2 - DC S^3 - EC S^4 - FC S^5 - GC S^6 - HC S^7             (section C)
+    f[m] = _section_b(s[m])
     m = (s < S_BC) & (s >= S_CD)
-    x = s[m]
-    f[m] = -AC - BC * x - CC * x**2 - DC * x**3 - EC * x**4 - FC * x**5 - GC * x**6 - HC * x**7
-    # D: F = AD - sqrt(BD^2 - (S + CD)^2)                        (section D, flange root arc R13)
+    f[m] = _section_c(s[m])
+    if continuous:
+        f[m] += STEP_BC + (STEP_CD - STEP_BC) * (s[m] - S_BC) / (S_CD - S_BC)
     m = (s < S_CD) & (s >= S_DE)
-    f[m] = AD - np.sqrt(BD**2 - (s[m] + CD) ** 2)
+    f[m] = _section_d(s[m])
     # E: F = -AE - BE S                                          (section E, flange flank, 70 deg)
     m = (s < S_DE) & (s >= S_EF)
     f[m] = -AE - BE * s[m]
@@ -73,15 +97,24 @@ def s1002_F_mm(S: ArrayLike) -> NDArray[np.float64]:
     return f
 
 
-def s1002_z(y: ArrayLike) -> NDArray[np.float64]:
+def s1002_z(y: ArrayLike, continuous: bool = False) -> NDArray[np.float64]:
     """Analytic S1002 radius increase z (m) at y (m) in wearlib's wheel convention (y = S); NaN outside."""
-    return s1002_F_mm(np.asarray(y, dtype=float) * 1e3) * 1e-3
+    return s1002_F_mm(np.asarray(y, dtype=float) * 1e3, continuous) * 1e-3
 
 
-def s1002(n_points: int = 2601, y_min: float = S_BACK * 1e-3, y_max: float = S_FIELD * 1e-3) -> Profile:
+def s1002(
+    n_points: int = 2601,
+    y_min: float = S_BACK * 1e-3,
+    y_max: float = S_FIELD * 1e-3,
+    continuous: bool = False,
+) -> Profile:
     """The S1002 wheel profile sampled at ``n_points`` uniformly in y over [y_min, y_max] (m).
 
-    The default 2601 points over -70 ... +60 mm give a spacing of 0.05 mm.
+    The default 2601 points over -70 ... +60 mm give a spacing of 0.05 mm; the section boundaries are added
+    as sample points with a graded refinement around those where the curvature jumps. With the exact
+    formulas (default) the tiny steps at S = -26 and -35 mm make the interpolant's curvature oscillate by up
+    to about +-40 1/m within +-0.15 mm of those points; ``continuous=True`` closes the steps (see
+    ``s1002_F_mm``) and removes the oscillation.
     """
     if not (S_BACK * 1e-3 <= y_min < y_max <= S_FIELD * 1e-3):
         raise ValueError(f"s1002: y range [{y_min}, {y_max}] m must lie within [-0.070, 0.060] m")
@@ -92,10 +125,11 @@ def s1002(n_points: int = 2601, y_min: float = S_BACK * 1e-3, y_max: float = S_F
     h = y[1] - y[0]
     # Refine around the boundaries where the standard profile's curvature jumps (a C2 spline rings there,
     # error ~ jump in z'' x h^2): the boundary itself plus points graded from h/16 to h/2 on each side.
-    # Not at S = -26 and -35, where the formulas have tiny steps in F (< 1.2e-4 mm): refining there would
-    # turn the step into a curvature spike.
+    # With the exact formulas not at S = -26 and -35, where F has tiny steps (< 1.2e-4 mm): refining there
+    # would turn the step into a larger curvature spike.
     grade = h * np.array([-0.5, -0.25, -0.125, -0.0625, 0.0, 0.0625, 0.125, 0.25, 0.5])
-    for b in CURVATURE_BREAKS_MM * 1e-3:
+    breaks = BREAKPOINTS_MM if continuous else CURVATURE_BREAKS_MM
+    for b in breaks * 1e-3:
         if y[0] + h < b < y[-1] - h:
             y = np.concatenate([y[np.abs(y - b) > 0.5 * h], b + grade])
     y = np.sort(y)
@@ -103,4 +137,4 @@ def s1002(n_points: int = 2601, y_min: float = S_BACK * 1e-3, y_max: float = S_F
     # round to 1e-12 m so that the sample positions print as short decimals in mm (the breakpoints have
     # 9 decimals in mm); the profile values are evaluated at the rounded positions
     y = np.unique(np.round(y[keep] * 1e12) / 1e12)
-    return Profile(y, s1002_z(y), "wheel", name="S1002")
+    return Profile(y, s1002_z(y, continuous), "wheel", name="S1002")
