@@ -65,3 +65,14 @@ def test_against_manchester_rail_deinclined(manchester_profiles):
     assert np.max(np.abs(dev[np.abs(p.y[head]) <= 0.030])) < 1e-7
     # de-inclined, the file is symmetric: both flanks end at the same depth and width
     assert abs(p.y[0] + p.y[-1]) < 1e-6 and abs(p.z[0] - p.z[-1]) < 1e-6
+
+
+def test_curvature_is_piecewise_constant_up_to_the_junctions():
+    from wearlib.profiles.uic60 import Y12, Y23, Y34
+
+    r = uic60()
+    pieces = [(0.0, Y12, 1 / 300), (Y12, Y23, 1 / 80), (Y23, Y34, 1 / 13), (Y34, 36.7, 0.0)]
+    for lo, hi, k in pieces:
+        y = np.linspace(lo + 0.03, hi - 0.03, 400) * 1e-3  # up to 0.03 mm from each junction
+        for sign in (1, -1):
+            assert np.max(np.abs(r.curvature_at(sign * y) - k * 1e3)) < 0.01 * max(k * 1e3, 1.0), (lo, hi)

@@ -84,7 +84,8 @@ def _right_half(s: NDArray[np.float64]) -> NDArray[np.float64]:
 def uic60(inclination: float = 0.0, n_points: int = 2401, depth: float = 0.030) -> Profile:
     """The UIC60 (60E1) head, as drawn, down to ``depth`` (m) below the crown on both flanks.
 
-    ``n_points`` are spaced uniformly in arc length (default 2401: about 0.05 mm). With a non-zero
+    ``n_points`` are spaced uniformly in arc length (default 2401: about 0.05 mm), plus the arc junctions
+    with a graded refinement around them. With a non-zero
     ``inclination`` (slope, e.g. 1/40) the drawn rail is inclined towards the track centre and referenced
     at its highest point (see ``Profile.inclined``): only for export and comparison with inclined files.
     """
@@ -97,10 +98,21 @@ def uic60(inclination: float = 0.0, n_points: int = 2401, depth: float = 0.030) 
     l3 = R1 * PHI12 + R2 * (PHI23 - PHI12) + R3 * (PHI34 - PHI23)
     half = l3 + (depth_mm - P34[1]) * np.hypot(FLANK_SLOPE, 1.0)
     s = np.linspace(-half, half, n)
+    h = s[1] - s[0]
+    # the arc junctions become sample points, with a graded refinement (h/16 ... h/2) on each side: the
+    # curvature jumps there (1/300 -> 1/80 -> 1/13 -> 0 per mm) and a C2 spline would ring around them
+    grade = h * np.array([-0.5, -0.25, -0.125, -0.0625, 0.0, 0.0625, 0.125, 0.25, 0.5])
+    l1 = R1 * PHI12
+    l2 = l1 + R2 * (PHI23 - PHI12)
+    for b in (-l3, -l2, -l1, l1, l2, l3):
+        if -half + h < b < half - h:
+            s = np.concatenate([s[np.abs(s - b) > 0.5 * h], b + grade])
+    s = np.sort(s)
+    s = s[np.concatenate([[True], np.diff(s) > 0.03 * h])]
+    n = s.size
     pts = _right_half(np.abs(s))
     pts[s < 0, 0] *= -1.0
-    if n % 2 == 1:
-        pts[n // 2] = (0.0, 0.0)
+    pts[s == 0.0] = (0.0, 0.0)
     drawn = Profile(pts[:, 0] * 1e-3, pts[:, 1] * 1e-3, "rail", name="UIC60")
     if inclination != 0.0:
         return drawn.inclined(inclination)
