@@ -1,0 +1,422 @@
+"""Campaign summary: metrics of every iteration of every strategy, profile evolution, metrics against the
+cumulative distance with the maintenance limits, the predicted distance to the first limit, and the timing
+of each rule from Snakemake benchmark files.
+
+Predicted distance to a limit (:func:`distance_to_limit`): each limited quantity (Sd, Sh, qR, conicity) is a
+series over the cumulative running distance, starting with the initial profile's value at distance 0 when
+given. If the series already crosses the limit, the distance is interpolated linearly between the two
+bracketing points ("observed"). Otherwise a straight line is fitted (least squares) through the last
+``n_fit`` points (default 3) and extrapolated to the limit ("extrapolated"): over a few steps of a fixed
+mission the wear per distance changes slowly, so the flange metrics evolve nearly linearly; the estimate is
+only as good as that assumption, and it is labelled as such. A trend that does not approach the limit gives
+no distance ("none"). The first limit of a strategy is the one with the smallest distance.
+
+No Snakemake here: functions take data or paths and return tables/Figures, or write files atomically.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+
+from wearlib._io import atomic_output
+from wearlib.report.style import KM, LIMIT_STYLE, MM, new_figure, save_figure, strategy_color, style_context
+
+__all__ = [
+    "METRIC_COLUMNS",
+    "LIMITED",
+    "group_metrics_paths",
+    "load_metrics",
+    "metrics_table",
+    "distance_to_limit",
+    "distance_to_limit_table",
+    "profile_evolution_figure",
+    "metrics_figure",
+    "distance_to_limit_figure",
+    "read_benchmark",
+    "timing_table",
+    "timings_figure",
+    "write_table",
+    "write_summary",
+]
+
+#: Columns of the summary metrics table (SI, as in metrics.json), after strategy and iteration.
+METRIC_COLUMNS = (
+    "status", "start_distance_m", "step_distance_m", "cumulative_distance_m", "scale", "max_depth_m",
+    "max_depth_y_m", "worn_area_m2", "Sd_m", "Sh_m", "qR_m", "conicity_3mm", "conicity_distance_m",
+    "max_curvature_per_m", "curvature_growth_per_m", "rms_change_m", "contact_point_jumps", "wear_peak_to_mean",
+    "limits_reached", "reason",
+)
+
+#: quantity -> (metrics key, limit key in update.limits, "min" if the quantity must stay above the limit,
+#: factor to the limit's unit)
+LIMITED = {
+    "Sd": ("Sd_m", "Sd_min_mm", "min", MM),
+    "Sh": ("Sh_m", "Sh_max_mm", "max", MM),
+    "qR": ("qR_m", "qR_min_mm", "min", MM),
+    "conicity": ("conicity_3mm", "conicity_max", "max", 1.0),
+}
+_ITER_RE = re.compile(r"^iter_(\d+)$")
+_REAL_STEPS = ("continue", "last-iteration", "limit-reached")
+
+
+# ----------------------------------------------------------------------------------------------- tables
+def group_metrics_paths(paths: Iterable[str | os.PathLike[str]]) -> dict[str, list[Path]]:
+    """Group ``.../{strategy}/iter_{NNN}/<file>`` paths by strategy, each list ordered by iteration."""
+    groups: dict[str, list[tuple[int, Path]]] = {}
+    for p in map(Path, paths):
+        m = _ITER_RE.match(p.parent.name)
+        if m is None:
+            raise ValueError(f"{p}: expected a path .../<strategy>/iter_<NNN>/{p.name}")
+        groups.setdefault(p.parent.parent.name, []).append((int(m.group(1)), p))
+    return {s: [p for _, p in sorted(v)] for s, v in groups.items()}
+
+
+def load_metrics(paths: Iterable[str | os.PathLike[str]]) -> dict[str, list[dict[str, Any]]]:
+    """Read every metrics.json, grouped by strategy (from the path) and ordered by iteration."""
+    from wearlib.update.metrics import read_metrics
+
+    return {s: [read_metrics(p) for p in ps] for s, ps in group_metrics_paths(paths).items()}
+
+
+def metrics_table(metrics_by_strategy: Mapping[str, Sequence[Mapping[str, Any]]]) -> pd.DataFrame:
+    """One row per (strategy, iteration) with :data:`METRIC_COLUMNS` (missing values as NaN / empty)."""
+    rows = []
+    for strategy, series in metrics_by_strategy.items():
+        for k, m in enumerate(series):
+            row: dict[str, Any] = {"strategy": strategy, "iteration": int(m.get("iteration", k))}
+            for col in METRIC_COLUMNS:
+                v = m.get(col)
+                if col == "limits_reached":
+                    v = ";".join(v or [])
+                row[col] = v
+            rows.append(row)
+    table = pd.DataFrame(rows, columns=["strategy", "iteration", *METRIC_COLUMNS])
+    for col in METRIC_COLUMNS:
+        if col not in ("status", "limits_reached", "reason"):
+            table[col] = pd.to_numeric(table[col], errors="coerce").astype(float)
+    return table.sort_values(["strategy", "iteration"], kind="stable").reset_index(drop=True)
+
+
+def _series(rows: pd.DataFrame, quantity: str, initial: Mapping[str, Any] | None) -> tuple[np.ndarray, np.ndarray]:
+    """(distance, value) of a limited quantity over the real steps of one strategy's rows."""
+    key = LIMITED[quantity][0]
+    real = rows[rows["status"].isin(_REAL_STEPS)]
+    if quantity == "conicity":  # the conicity describes the profile a simulation ran with
+        dist = real["conicity_distance_m"].to_numpy(dtype=float)
+    else:
+        dist = real["cumulative_distance_m"].to_numpy(dtype=float)
+    val = real[key].to_numpy(dtype=float)
+    if initial is not None and initial.get(key) is not None and quantity != "conicity":
+        dist = np.concatenate(([0.0], dist))
+        val = np.concatenate(([float(initial[key])], val))
+    ok = np.isfinite(dist) & np.isfinite(val)
+    dist, val = dist[ok], val[ok]
+    order = np.argsort(dist, kind="stable")
+    return dist[order], val[order]
+
+
+def distance_to_limit(rows: pd.DataFrame, update_config: Mapping[str, Any] | None = None, *,
+                      initial: Mapping[str, Any] | None = None, n_fit: int = 3) -> pd.DataFrame:
+    """Distance (m) at which each limited quantity of one strategy reaches its limit (module docstring).
+
+    ``rows``: that strategy's rows of :func:`metrics_table`; ``initial``: metrics of the initial profile
+    (``Sd_m``, ``Sh_m``, ``qR_m``) placed at distance 0. Returns one row per quantity: ``quantity``,
+    ``limit`` (SI), ``distance_m`` (NaN if none), ``method`` (observed / extrapolated / none), ``n_points``.
+    """
+    from wearlib.update.config import validate_update_config
+
+    si = validate_update_config(update_config)["si"]
+    limit_si = {"Sd": si["Sd_min"], "Sh": si["Sh_max"], "qR": si["qR_min"], "conicity": si["conicity_max"]}
+    out = []
+    for quantity, (_key, _lk, sense, _f) in LIMITED.items():
+        limit = limit_si[quantity]
+        dist, val = _series(rows, quantity, initial)
+        margin = (val - limit) if sense == "min" else (limit - val)  # > 0: within the limit
+        result = {"quantity": quantity, "limit": limit, "distance_m": np.nan, "method": "none",
+                  "n_points": int(dist.size)}
+        crossed = np.flatnonzero(margin <= 0)
+        if crossed.size:
+            k = int(crossed[0])
+            if k == 0:
+                result.update(distance_m=float(dist[0]), method="observed")
+            else:
+                f = margin[k - 1] / (margin[k - 1] - margin[k])
+                result.update(distance_m=float(dist[k - 1] + f * (dist[k] - dist[k - 1])), method="observed")
+        elif dist.size >= 2 and dist[-1] > dist[0]:
+            d, v = dist[-n_fit:], val[-n_fit:]
+            if np.ptp(d) > 0:
+                slope, intercept = np.polyfit(d, v, 1)
+                towards = slope < 0 if sense == "min" else slope > 0
+                # a change over the fitted span below 1e-6 of the value is no trend (rounding of equal values)
+                trend = abs(slope) * np.ptp(d) > 1e-6 * max(float(np.max(np.abs(v))), 1e-12)
+                if towards and trend:
+                    target = (limit - intercept) / slope
+                    result.update(distance_m=float(max(target, dist[-1])), method="extrapolated",
+                                  n_points=int(d.size))
+        out.append(result)
+    return pd.DataFrame(out)
+
+
+def distance_to_limit_table(metrics_by_strategy: Mapping[str, Sequence[Mapping[str, Any]]] | pd.DataFrame,
+                            update_config: Mapping[str, Any] | None = None, *,
+                            initial: Mapping[str, Any] | None = None, n_fit: int = 3) -> pd.DataFrame:
+    """:func:`distance_to_limit` for every strategy; ``first`` marks each strategy's first limit."""
+    table = metrics_by_strategy if isinstance(metrics_by_strategy, pd.DataFrame) else metrics_table(
+        metrics_by_strategy)
+    parts = []
+    for strategy, rows in table.groupby("strategy", sort=False):
+        d = distance_to_limit(rows, update_config, initial=initial, n_fit=n_fit)
+        d.insert(0, "strategy", strategy)
+        finite = d["distance_m"].notna()
+        d["first"] = False
+        if finite.any():
+            d.loc[d.loc[finite, "distance_m"].idxmin(), "first"] = True
+        parts.append(d)
+    cols = ["strategy", "quantity", "limit", "distance_m", "method", "n_points", "first"]
+    return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame(columns=cols)
+
+
+# ----------------------------------------------------------------------------------------------- figures
+def _as_profile(p):
+    if isinstance(p, (str, os.PathLike)):
+        from wearlib.profiles import read_profile
+
+        return read_profile(p)
+    return p
+
+
+def profile_evolution_figure(profiles_by_strategy: Mapping[str, Sequence[Any]], initial=None,
+                             y_range: tuple[float, float] = (-0.050, 0.035)) -> Figure:
+    """Per strategy (columns): the profiles of every iteration (zoom on flange and tread, mm) and the total
+    depth removed since the initial profile (normal, mm) against y."""
+    from wearlib.report.iteration import removed_normal_depth
+
+    strategies = list(profiles_by_strategy)
+    n = max(len(strategies), 1)
+    with style_context():
+        fig = new_figure(3.6 * n + 1.0, 7.0)
+        axes = fig.subplots(2, n, squeeze=False, sharex=True)
+        import matplotlib
+
+        cmap = matplotlib.colormaps["viridis"]
+        for j, strategy in enumerate(strategies):
+            profiles = [_as_profile(p) for p in profiles_by_strategy[strategy]]
+            base = _as_profile(initial) if initial is not None else (profiles[0] if profiles else None)
+            top, bottom = axes[0, j], axes[1, j]
+            series = ([("initial", base)] if initial is not None else []) + [
+                (f"iter {k}", p) for k, p in enumerate(profiles)]
+            for k, (label, p) in enumerate(series):
+                c = cmap(k / max(len(series) - 1, 1))
+                sel = (np.asarray(p.y) >= y_range[0]) & (np.asarray(p.y) <= y_range[1])
+                top.plot(np.asarray(p.y)[sel] * MM, np.asarray(p.z)[sel] * MM, color=c, lw=0.9, label=label)
+                if base is not None and p is not base:
+                    bottom.plot(np.asarray(p.y) * MM, removed_normal_depth(base, p) * MM, color=c, lw=0.9,
+                                label=label)
+            top.set_title(strategy, color=strategy_color(strategy, strategies))
+            top.set_ylabel("z (mm)")
+            bottom.set_xlabel("y (mm)")
+            bottom.set_ylabel("removed since initial (mm)")
+            bottom.set_xlim(y_range[0] * MM, y_range[1] * MM)
+            bottom.set_ylim(bottom=0)
+            if len(series) <= 12:
+                top.legend(loc="upper right", fontsize=6.5)
+    return fig
+
+
+def metrics_figure(table: pd.DataFrame, update_config: Mapping[str, Any] | None = None, *,
+                   initial: Mapping[str, Any] | None = None) -> Figure:
+    """Sd, qR, Sh, conicity, max depth per step and peak wear rate against cumulative distance (km), one
+    line per strategy, with the maintenance limits drawn."""
+    from wearlib.update.config import validate_update_config
+
+    lim = validate_update_config(update_config)["limits"]
+    panels = [
+        ("Sd", "Sd_m", MM, "Sd (mm)", lim["Sd_min_mm"]),
+        ("qR", "qR_m", MM, "qR (mm)", lim["qR_min_mm"]),
+        ("Sh", "Sh_m", MM, "Sh (mm)", lim["Sh_max_mm"]),
+        ("conicity", "conicity_3mm", 1.0, "equivalent conicity at 3 mm (-)", lim["conicity_max"]),
+        ("max depth", "max_depth_m", MM, "max depth removed per step (mm)", None),
+        ("rate", None, None, "peak wear rate (mm per 1000 km)", None),
+    ]
+    strategies = list(dict.fromkeys(table["strategy"]))
+    with style_context():
+        fig = new_figure(12.0, 7.5)
+        axes = fig.subplots(2, 3).ravel()
+        for ax, (name, key, factor, label, limit) in zip(axes, panels):
+            for s in strategies:
+                rows = table[(table["strategy"] == s) & table["status"].isin(_REAL_STEPS)]
+                if name == "rate":
+                    step = rows["step_distance_m"].to_numpy(dtype=float)
+                    with np.errstate(divide="ignore", invalid="ignore"):
+                        y = np.where(step > 0, rows["max_depth_m"].to_numpy(dtype=float) / step, np.nan) * MM * 1e6
+                    x = rows["cumulative_distance_m"].to_numpy(dtype=float)
+                elif name == "conicity":
+                    x = rows["conicity_distance_m"].to_numpy(dtype=float)
+                    y = rows[key].to_numpy(dtype=float)
+                else:
+                    x = rows["cumulative_distance_m"].to_numpy(dtype=float)
+                    y = rows[key].to_numpy(dtype=float) * factor
+                    if initial is not None and initial.get(key) is not None and name in LIMITED:
+                        x = np.concatenate(([0.0], x))
+                        y = np.concatenate(([float(initial[key]) * factor], y))
+                ax.plot(x * KM, y, "o-", ms=3, lw=1.0, color=strategy_color(s, strategies), label=s)
+            if limit is not None:
+                ax.axhline(limit, **LIMIT_STYLE, label="limit")
+            ax.set_xlabel("cumulative distance (km)")
+            ax.set_ylabel(label)
+            ax.set_title(name)
+        axes[0].legend(loc="best")
+    return fig
+
+
+def distance_to_limit_figure(limit_table: pd.DataFrame) -> Figure:
+    """The predicted distance to the first limit per strategy (km); hatched where extrapolated."""
+    with style_context():
+        fig = new_figure(8.0, 0.5 * max(limit_table["strategy"].nunique(), 1) + 1.8)
+        ax = fig.subplots()
+        strategies = list(dict.fromkeys(limit_table["strategy"]))
+        for k, s in enumerate(strategies):
+            rows = limit_table[(limit_table["strategy"] == s) & limit_table["first"]]
+            if len(rows) == 0:
+                ax.text(0, k, "  no limit approached", va="center", fontsize=7.5)
+                continue
+            r = rows.iloc[0]
+            km = float(r["distance_m"]) * KM
+            ax.barh(k, km, color=strategy_color(s, strategies), hatch="//" if r["method"] == "extrapolated" else None,
+                    edgecolor="k", lw=0.5)
+            ax.text(km, k, f"  {r['quantity']}: {km:,.0f} km ({r['method']})", va="center", fontsize=7.5)
+        ax.set_yticks(range(len(strategies)), strategies)
+        ax.invert_yaxis()
+        ax.set_xlabel("running distance to the first maintenance limit (km)")
+        ax.set_title("predicted distance to the first limit (hatched: extrapolated)")
+        finite = limit_table.loc[limit_table["first"], "distance_m"].dropna()
+        ax.set_xlim(0, 1.6 * float(finite.max()) * KM if len(finite) and finite.max() > 0 else 1.0)
+    return fig
+
+
+# ----------------------------------------------------------------------------------------------- timings
+def read_benchmark(path: str | os.PathLike[str]) -> pd.DataFrame:
+    """A Snakemake benchmark file (tab-separated, header ``s h:m:s max_rss ...``); a clear error if not."""
+    p = Path(path)
+    try:
+        frame = pd.read_csv(p, sep="\t")
+    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+        raise ValueError(f"{p}: not a readable Snakemake benchmark file ({exc})") from None
+    if "s" not in frame.columns or len(frame) == 0:
+        raise ValueError(f"{p}: expected a tab-separated header starting 's\\th:m:s\\tmax_rss' and >= 1 row; "
+                         f"got columns {list(frame.columns)}")
+    return frame
+
+
+def timing_table(benchmarks: Mapping[str, Sequence[str | os.PathLike[str]]] | Sequence[str | os.PathLike[str]],
+                 root: str | os.PathLike[str] | None = None) -> pd.DataFrame:
+    """Wall time per rule: ``rule``, ``jobs``, ``total_s``, ``mean_s``, ``max_s``, ``max_rss_mb``.
+
+    ``benchmarks`` maps rule -> files, or is a list of files whose rule is the first folder below ``root``
+    (``<root>/<rule>/...tsv``, the workflow's layout) or, without ``root``, the file stem. Repeated
+    measurements in one file (``benchmark: repeat(...)``) are averaged.
+    """
+    if isinstance(benchmarks, Mapping):
+        groups = {str(r): list(map(Path, ps)) for r, ps in benchmarks.items()}
+    else:
+        groups = {}
+        for p in map(Path, benchmarks):
+            if root is not None:
+                rel = p.resolve().relative_to(Path(root).resolve())
+                rule = rel.parts[0] if len(rel.parts) > 1 else p.stem
+            else:
+                rule = p.stem
+            groups.setdefault(rule, []).append(p)
+    rows = []
+    for rule, paths in groups.items():
+        secs, rss = [], []
+        for p in paths:
+            b = read_benchmark(p)
+            secs.append(float(pd.to_numeric(b["s"], errors="coerce").mean()))
+            if "max_rss" in b.columns:
+                r = pd.to_numeric(b["max_rss"], errors="coerce").max()
+                rss.append(float(r) if pd.notna(r) else np.nan)
+        s = np.array(secs)
+        rows.append({"rule": rule, "jobs": len(paths), "total_s": float(np.nansum(s)), "mean_s": float(np.nanmean(s)),
+                     "max_s": float(np.nanmax(s)),
+                     "max_rss_mb": float(np.nanmax(rss)) if rss and np.isfinite(rss).any() else np.nan})
+    table = pd.DataFrame(rows, columns=["rule", "jobs", "total_s", "mean_s", "max_s", "max_rss_mb"])
+    return table.sort_values("total_s", ascending=False, kind="stable").reset_index(drop=True)
+
+
+def timings_figure(table: pd.DataFrame) -> Figure:
+    """Total wall time per rule (s), with the number of jobs and the mean per job."""
+    with style_context():
+        fig = new_figure(8.0, 0.4 * max(len(table), 1) + 1.6)
+        ax = fig.subplots()
+        k = np.arange(len(table))
+        ax.barh(k, table["total_s"], color="#1f77b4")
+        for i, r in table.iterrows():
+            ax.text(r["total_s"], i, f"  {r['total_s']:.1f} s ({r['jobs']} jobs, {r['mean_s']:.1f} s each)",
+                    va="center", fontsize=7.5)
+        ax.set_yticks(k, table["rule"])
+        ax.invert_yaxis()
+        ax.set_xlabel("total wall time (s)")
+        ax.set_title("time per rule (Snakemake benchmark files)")
+        ax.margins(x=0.4)
+    return fig
+
+
+# ----------------------------------------------------------------------------------------------- writing
+def write_table(table: pd.DataFrame, path: str | os.PathLike[str]) -> None:
+    """Write a table as CSV atomically (floats with 10 significant digits: deterministic bytes)."""
+    with atomic_output(path) as tmp:
+        table.to_csv(tmp, index=False, float_format="%.10g", lineterminator="\n")
+
+
+def write_summary(
+    outputs: Mapping[str, str | os.PathLike[str]],
+    *,
+    metrics_paths: Sequence[str | os.PathLike[str]],
+    profile_paths: Sequence[str | os.PathLike[str]] = (),
+    initial_profile=None,
+    benchmark_paths: Sequence[str | os.PathLike[str]] = (),
+    benchmark_root: str | os.PathLike[str] | None = None,
+    update_config: Mapping[str, Any] | None = None,
+) -> dict[str, Any]:
+    """Build the whole summary and write the requested ``outputs`` (each optional), atomically:
+
+    ``metrics`` (CSV), ``limits`` (distance_to_limit CSV), ``timings`` (CSV), ``evolution``,
+    ``metrics_figure``, ``limits_figure``, ``timings_figure`` (PNG/SVG by suffix). ``profile_paths`` follow
+    the layout ``.../{strategy}/iter_{NNN}/<file>`` (the worn profile of each iteration). Returns the tables.
+    """
+    by_strategy = load_metrics(metrics_paths)
+    table = metrics_table(by_strategy)
+    initial = _as_profile(initial_profile) if initial_profile is not None else None
+    initial_metrics = None
+    if initial is not None:
+        from wearlib.update.metrics import flange_metrics_si
+
+        initial_metrics = flange_metrics_si(initial)
+    limits = distance_to_limit_table(table, update_config, initial=initial_metrics)
+    timings = timing_table(list(benchmark_paths), root=benchmark_root) if benchmark_paths else timing_table({})
+    if "metrics" in outputs:
+        write_table(table, outputs["metrics"])
+    if "limits" in outputs:
+        write_table(limits, outputs["limits"])
+    if "timings" in outputs:
+        write_table(timings, outputs["timings"])
+    if "evolution" in outputs:
+        grouped = group_metrics_paths(profile_paths) if profile_paths else {}
+        fig = profile_evolution_figure({s: [str(p) for p in ps] for s, ps in grouped.items()}, initial=initial)
+        save_figure(fig, [outputs["evolution"]])
+    if "metrics_figure" in outputs:
+        save_figure(metrics_figure(table, update_config, initial=initial_metrics), [outputs["metrics_figure"]])
+    if "limits_figure" in outputs:
+        save_figure(distance_to_limit_figure(limits), [outputs["limits_figure"]])
+    if "timings_figure" in outputs:
+        save_figure(timings_figure(timings), [outputs["timings_figure"]])
+    return {"metrics": table, "limits": limits, "timings": timings}
