@@ -195,3 +195,17 @@ def test_bare_csv_is_read_when_the_kind_is_given(tmp_path):
     p = tmp_path / "bare.csv"
     p.write_text("y_mm,z_mm\n" + "\n".join(good_wheel_csv()) + "\n", encoding="utf-8")
     assert read_profile(p, "wheel").kind == "wheel"
+
+
+def test_binary_file(tmp_path):
+    expect(tmp_path, "bin.prw", "", "empty")
+    p = tmp_path / "bin.csv"
+    p.write_bytes(b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR")
+    with pytest.raises(ProfileError, match="not a text file"):
+        read_profile(p)
+
+
+def test_bom_and_crlf_are_accepted(tmp_path):
+    p = tmp_path / "win.csv"
+    p.write_bytes(("\ufeff" + WHEEL_HEAD + "\n".join(good_wheel_csv()) + "\n").replace("\n", "\r\n").encode("utf-8"))
+    assert read_profile(p).kind == "wheel"

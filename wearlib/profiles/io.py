@@ -93,10 +93,14 @@ def _detect_format(path: Path) -> str:
 def _read_text(path: Path) -> str:
     if not path.is_file():
         raise ProfileError(str(path), "", "no such file")
+    raw = path.read_bytes()
+    nul = raw.find(b"\x00")
+    if nul >= 0:
+        raise ProfileError(str(path), "", f"not a text file (NUL byte at offset {nul})")
     try:
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as exc:
-        raise ProfileError(str(path), "", f"not a text file ({exc.reason} at byte {exc.start})") from None
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        text = raw.decode("latin-1")  # SIMPACK files from Windows tools often carry Latin-1 comments
     if not text.strip():
         raise ProfileError(str(path), "", "the file is empty; expected a profile")
     return text
@@ -377,12 +381,12 @@ def _read_simpack(path: Path, kind: str | None, inclination: float | None, name:
     factor = _option(f, "units.len.f", 1.0, source)
     if not factor > 0:
         where = f"line {f.option_lines['units.len.f']}" if "units.len.f" in f.option_lines else ""
-        raise ProfileError(source, where, f"units.len.f = {factor!r}; expected a positive factor (1000 for mm)")
+        raise ProfileError(source, where, f"units.len.f = {factor}; expected a positive factor (1000 for mm)")
     y = _to_metres(pts[:, 0], factor)
     z = _to_metres(pts[:, 1], factor)
     hint = (
         f"file options: mirror.y = {int(mirror_y)}, mirror.z = {int(mirror_z)}, inversion = {int(inversion)}, "
-        f"units.len.f = {factor:g}"
+        f"units.len.f = {float(factor):g}"
     )
     if kind_found == "wheel":
         y, z, nums = y[::-1], z[::-1], nums[::-1]  # SIMPACK lists wheels field side first; wearlib y increasing

@@ -98,7 +98,9 @@ def validate_points(
     bad = ~(np.isfinite(ya) & np.isfinite(za))
     if np.any(bad):
         i = int(np.flatnonzero(bad)[0])
-        raise ProfileError(source, _where(i, ln), f"y = {ya[i]!r}, z = {za[i]!r}; expected finite numbers")
+        raise ProfileError(
+            source, _where(i, ln), f"y = {float(ya[i]) * 1e3:g} mm, z = {float(za[i]) * 1e3:g} mm; expected finite numbers"
+        )
     order = np.lexsort((za, ya))
     same = (np.diff(ya[order]) == 0) & (np.diff(za[order]) == 0)
     if np.any(same):
@@ -175,8 +177,6 @@ class Profile:
     - ``curvature``: > 0 where the surface is convex (bulges out of the material): the rail crown, the wheel
       flange tip; < 0 where it is concave (the wheel flange root). In 1/m.
     """
-
-    __slots__ = ("_y", "_z", "_kind", "_name", "_inclination", "__dict__")
 
     def __init__(self, y: ArrayLike, z: ArrayLike, kind: str, name: str = "", inclination: float = 0.0) -> None:
         source = name or f"{kind} profile"
