@@ -122,3 +122,17 @@ def test_kth_config_is_table1_text():
     assert texts["severe"] == ("[0.2, 0.7]", "[0, 0.8)")
     assert texts["seizure"][1] == "[0.8, inf)"
     assert math.isinf(parse_interval(texts["mild2"][0], "x").hi)
+
+
+def test_lookup_table_agrees_with_rectangles():
+    """The kernels' cell-table lookup gives the zone of the rectangle test, on boundaries and at random."""
+    from wearlib.wear.maps import zone_index_nb, zone_lookup_nb
+
+    user = wear_map_from_config(_zones(("a", "[0, 0.3]", "[0, 0.5)"), ("b", "(0.3, inf)", "[0, 0.5)"),
+                                       ("c", "[0, 1)", "[0.5, inf)"), ("d", "[1, inf)", "[0.5, inf)")))  # fmt: skip
+    rng = np.random.default_rng(3)
+    for m in (kth_map(), user):
+        v = np.concatenate([rng.uniform(0, 2, 2000), np.repeat([0.0, 0.2, 0.3, 0.7, 1.0], 6)])
+        p = np.concatenate([rng.uniform(0, 2, 2000), np.tile([0.0, 0.5, 0.8, 1.0, 0.3, 7.0], 5)])
+        for vi, pi in zip(v, p):
+            assert zone_lookup_nb(vi, pi, m.v_breaks, m.p_breaks, m.table) == zone_index_nb(vi, pi, m.bounds, m.closed)

@@ -191,8 +191,8 @@ def compute_wear(
     if strategy == "global":
         from wearlib.wear.global_wear import global_wear_nb
 
-        out = global_wear_nb(*common, cfg["global_slip"] == "creepage_and_spin", wmap.k, wmap.bounds,
-                             wmap.closed, *grids)  # fmt: skip
+        out = global_wear_nb(*common, cfg["global_slip"] == "creepage_and_spin", wmap.k, wmap.v_breaks,
+                             wmap.p_breaks, wmap.table, *grids)  # fmt: skip
     else:
         from wearlib.wear.local_wear import local_wear
 

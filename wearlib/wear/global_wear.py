@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit, prange
 
 from wearlib.wear.accumulate import deposit_semi_ellipse_nb
-from wearlib.wear.maps import zone_index_nb
+from wearlib.wear.maps import zone_lookup_nb
 
 __all__ = ["global_wear_nb"]
 
@@ -30,7 +30,7 @@ __all__ = ["global_wear_nb"]
 @njit(cache=True, parallel=True)
 def global_wear_nb(
     order, starts, V, dt, xi, eta, phi, N, a, b, r, delta, y_wheel, y_rail,
-    hardness, wheel_share, with_spin, k_zone, bounds, closed,
+    hardness, wheel_share, with_spin, k_zone, v_breaks, p_breaks, table,
     wheel_y0, wheel_h, n_wheel, rail_y0, rail_h, n_rail, inv_track_length,
 ):  # fmt: skip
     """Global wear of every row, parallel over wheels (rows of wheel w are ``order[starts[w]:starts[w+1]]``).
@@ -60,7 +60,7 @@ def global_wear_nb(
                 creep2 += phi[i] * phi[i] * (a[i] * a[i] + b[i] * b[i]) * 0.25
             v_s = V[i] * math.sqrt(creep2)
             p_mean = N[i] / (math.pi * a[i] * b[i])
-            z = zone_index_nb(v_s, p_mean / hardness, bounds, closed)
+            z = zone_lookup_nb(v_s, p_mean / hardness, v_breaks, p_breaks, table)
             sample_zone[i] = z
             # seed paper eq. (1) without the 1/2: total volume, sliding distance d_s = v_s dt
             vol = k_zone[z] * N[i] * v_s * dt[i] / hardness

@@ -26,7 +26,7 @@ from numba import njit, prange
 from wearlib.contact.fastsim import bound_code, fastsim_patch_nb, flexibility_code
 from wearlib.contact.kalker import kalker_coefficients_nb
 from wearlib.wear.accumulate import deposit_uniform_nb
-from wearlib.wear.maps import WearMap, zone_index_nb
+from wearlib.wear.maps import WearMap, zone_lookup_nb
 
 __all__ = ["local_wear", "local_wear_nb"]
 
@@ -34,7 +34,7 @@ __all__ = ["local_wear", "local_wear_nb"]
 @njit(cache=True, parallel=True)
 def local_wear_nb(
     order, starts, V, dt, xi, eta, phi, N, a, b, r, delta, y_wheel, y_rail,
-    hardness, wheel_share, k_zone, bounds, closed, mu, G, nu, nx, ny, flex, bnd,
+    hardness, wheel_share, k_zone, v_breaks, p_breaks, table, mu, G, nu, nx, ny, flex, bnd,
     wheel_y0, wheel_h, n_wheel, rail_y0, rail_h, n_rail, inv_track_length,
 ):  # fmt: skip
     """Local wear of every row, parallel over wheels (rows of wheel w: ``order[starts[w]:starts[w+1]]``).
@@ -83,7 +83,7 @@ def local_wear_nb(
                 for c in range(nx):
                     if slip[j, c] == 0:
                         continue
-                    z = zone_index_nb(ws[j, c], pz[j, c] * inv_h, bounds, closed)
+                    z = zone_lookup_nb(ws[j, c], pz[j, c] * inv_h, v_breaks, p_breaks, table)
                     # seed paper eqs. (3) and (11): k p u / H with u = w dx / V, times V for a rate
                     contrib = k_zone[z] * pz[j, c] * ws[j, c] * dx * inv_h
                     strip += contrib
@@ -117,6 +117,7 @@ def local_wear(common: tuple, grids: tuple, wear_map: WearMap, cfg: Any, flexibi
     order, starts, V, dt, xi, eta, phi, N, a, b, r, delta, y_wheel, y_rail, hardness, share = common
     return local_wear_nb(
         order, starts, V, dt, xi, eta, phi, N, a, b, r, delta, y_wheel, y_rail, hardness, share,
-        wear_map.k, wear_map.bounds, wear_map.closed, cfg["mu"], cfg["G_pa"], cfg["nu"], cfg["nx"], cfg["ny"],
+        wear_map.k, wear_map.v_breaks, wear_map.p_breaks, wear_map.table, cfg["mu"], cfg["G_pa"], cfg["nu"],
+        cfg["nx"], cfg["ny"],
         flexibility_code(flexibility), bound_code(cfg["bound"]), *grids,
     )  # fmt: skip

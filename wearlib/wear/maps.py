@@ -51,6 +51,7 @@ __all__ = [
     "parse_interval",
     "wear_map_from_config",
     "zone_index_nb",
+    "zone_lookup_nb",
 ]
 
 
@@ -144,6 +145,14 @@ class WearMap:
             [[z.v.lo_closed, z.v.hi_closed, z.p_over_h.lo_closed, z.p_over_h.hi_closed] for z in zones],
             dtype=np.bool_,
         )
+        # Fast lookup (zone_lookup_nb): the finite breakpoints in v and p/H cut the quadrant into cells
+        # (open spans, 2 m, and the breakpoints themselves, 2 m + 1); ``table`` holds each cell's zone.
+        self.v_breaks = _breaks([z.v for z in zones])
+        self.p_breaks = _breaks([z.p_over_h for z in zones])
+        self.table = np.empty((2 * self.v_breaks.size + 1, 2 * self.p_breaks.size + 1), dtype=np.int64)
+        for iv, v in enumerate(_representatives(self.v_breaks)):
+            for ip, q in enumerate(_representatives(self.p_breaks)):
+                self.table[iv, ip] = zone_index_nb(v, q, self.bounds, self.closed)
 
     @property
     def names(self) -> list[str]:
@@ -172,12 +181,12 @@ class WearMap:
                     )
 
     def zone_of(self, v: float, p_over_h: float) -> str:
-        """Name of the zone holding (v, p/H) (python helper for reports and tests)."""
-        return self.zones[int(zone_index_nb(float(v), float(p_over_h), self.bounds, self.closed))].name
+        """Name of the zone holding (v, p/H), through the lookup table the wear kernels use."""
+        return self.zones[int(zone_lookup_nb(float(v), float(p_over_h), self.v_breaks, self.p_breaks, self.table))].name
 
     def k_of(self, v: float, p_over_h: float) -> float:
         """Archard coefficient at (v, p/H)."""
-        return float(self.k[zone_index_nb(float(v), float(p_over_h), self.bounds, self.closed)])
+        return float(self.k[zone_lookup_nb(float(v), float(p_over_h), self.v_breaks, self.p_breaks, self.table)])
 
     def to_config(self) -> dict[str, Any]:
         """The map in config form (round-trips through ``wear_map_from_config``)."""
@@ -191,6 +200,40 @@ class WearMap:
     def __repr__(self) -> str:
         body = ", ".join(f"{z.name}: k={z.k:g} v{z.v} p/H{z.p_over_h}" for z in self.zones)
         return f"WearMap({self.name!r}; {body})"
+
+
+def _breaks(intervals: list[Interval]) -> np.ndarray:
+    pts = {iv.lo for iv in intervals} | {iv.hi for iv in intervals if math.isfinite(iv.hi)}
+    return np.array(sorted(pts), dtype=np.float64)
+
+
+def _representatives(breaks: np.ndarray) -> list[float]:
+    """One value per lookup cell: below the first break, each break, each span between, beyond the last."""
+    reps = [max(0.0, float(breaks[0]) - 1.0)]
+    for m, b in enumerate(breaks):
+        reps.append(float(b))
+        reps.append(0.5 * (b + breaks[m + 1]) if m + 1 < breaks.size else float(b) + 1.0 + abs(float(b)))
+    return reps
+
+
+@njit(cache=True, inline="always")
+def _cell(x: float, breaks: np.ndarray) -> int:
+    idx = 0
+    for m in range(breaks.shape[0]):
+        b = breaks[m]
+        if x > b:
+            idx += 2
+        elif x == b:
+            return idx + 1
+        else:
+            return idx
+    return idx
+
+
+@njit(cache=True, inline="always")
+def zone_lookup_nb(v: float, p_over_h: float, v_breaks: np.ndarray, p_breaks: np.ndarray, table: np.ndarray) -> int:
+    """Zone index of (v, p/H) through the map's cell table (same answer as ``zone_index_nb``, faster)."""
+    return table[_cell(max(v, 0.0), v_breaks), _cell(max(p_over_h, 0.0), p_breaks)]
 
 
 @njit(cache=True)

@@ -1,0 +1,50 @@
+"""Benchmark of the wear: global and local-three (FASTSIM 20 x 20) over 1,000,000 patch samples, one thread.
+
+Targets (issue 6): local >= 100,000 samples/s, global >= 2,000,000 samples/s on one core; the paper's MATLAB
+local/global time ratio is about 5. Inputs: ``wearlib.wear.synthetic.random_contacts`` (tread and flange
+patches, creepages up to 5e-3, spin up to 1.5 1/m), one wheelset (2 wheels). Timed: ``compute_wear`` whole
+(validation, grouping, kernel, tables) after a warm-up call that compiles or loads the numba cache. CPU time
+(process_time) is printed beside wall time, since the machine may be shared.
+
+Usage: ``python benchmarks/bench_wear.py [n_samples]``.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import numba
+import numpy as np
+
+
+def _timed(fn):
+    w0, c0 = time.perf_counter(), time.process_time()
+    out = fn()
+    return out, time.perf_counter() - w0, time.process_time() - c0
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv if argv is None else argv
+    n = int(argv[1]) if len(argv) > 1 else 1_000_000
+    numba.set_num_threads(1)
+    from wearlib.wear import compute_wear
+    from wearlib.wear.synthetic import random_contacts
+
+    wheel_y = np.linspace(-0.07, 0.06, 131)
+    contacts = random_contacts(n, seed=0)
+    for strategy in ("global", "local-three"):  # warm-up: compile / load the cache
+        compute_wear(contacts.iloc[:200], strategy, wheel_y)
+    rates = {}
+    for strategy, target in (("global", 2_000_000), ("local-three", 100_000)):
+        _, wall, cpu = _timed(lambda s=strategy: compute_wear(contacts, s, wheel_y))
+        rates[strategy] = (n / wall, n / cpu)
+        print(f"{strategy:12s} {n:,d} samples: wall {wall:7.3f} s = {n / wall:12,.0f} samples/s; "
+              f"cpu {cpu:7.3f} s = {n / cpu:12,.0f} samples/s (target >= {target:,d}/s, one thread)")  # fmt: skip
+    print(f"local-three / global time ratio: wall {rates['global'][0] / rates['local-three'][0]:.1f}, "
+          f"cpu {rates['global'][1] / rates['local-three'][1]:.1f} (seed paper's MATLAB: about 5)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
