@@ -307,7 +307,8 @@ def fastsim_batch_nb(a, b, xi, eta, phi, N, mu, V, G, nu, nx, ny, flex_code, bnd
 class FastsimCells(NamedTuple):
     """Cell fields of one patch, arrays (ny, nx) unless stated: cell-centre coordinates x, y (m), cell sizes
     dx (ny,) and dy (scalar) (m), pressure pz, tractions px, py (Pa), slip velocity wx, wy, w (m/s), slip flag
-    (bool)."""
+    (bool), x_slip (m): where the slip velocity is sampled, the midpoint of the step from the previous cell
+    centre (the leading edge for i = 0) to this cell's centre; the slip velocity is the mean over that step."""
 
     x: np.ndarray
     y: np.ndarray
@@ -320,6 +321,7 @@ class FastsimCells(NamedTuple):
     wy: np.ndarray
     w: np.ndarray
     slip: np.ndarray
+    x_slip: np.ndarray
 
 
 class FastsimResult(NamedTuple):
@@ -398,7 +400,9 @@ def fastsim(a, b, xi, eta, phi, N, mu, G, nu, *, nx: int = 20, ny: int = 20, fle
         dx = 2.0 * aj / nx
         x = aj[:, None] - (np.arange(nx)[None, :] + 0.5) * dx[:, None]
         y = np.broadcast_to(yc[:, None], (ny, nx)).copy()
-        cells = FastsimCells(x, y, dx, dy, pz, px, py, wx, wy, w, slip.astype(bool))
+        x_slip = x + 0.5 * dx[:, None]
+        x_slip[:, 0] = x[:, 0] + 0.25 * dx
+        cells = FastsimCells(x, y, dx, dy, pz, px, py, wx, wy, w, slip.astype(bool), x_slip)
     return FastsimResult(float(Fx), float(Fy), float(Mz), float(adh), cells)
 
 
