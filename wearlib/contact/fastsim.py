@@ -58,7 +58,18 @@ have: zero in adhesion, opposite to the traction in slip.
   For a single creepage (pure xi, eta or phi) every L_eq equals L1, L2 or L3 and all four strategies give the
   same w. For mixed creepage L_org >= L_lin and L_org >= L_sqr (Cauchy-Schwarz), so ``original`` gives the
   largest slip speeds (the paper's finding).
-In full slip lambda -> 0 and w -> V s(x_c) + O(V L grad(mu pz)): the rigid slip.
+In full slip lambda -> 0: with ``three`` w -> V s (the rigid slip) for any creepage; with one flexibility
+w -> V L_eq |(xi/L1 - phi y/L3, eta/L2 + phi x/L3)|, equal to V |s| only for a single creepage.
+
+Where the slip velocity lives: it is the mean slip over the step from the previous cell centre (the leading
+edge for the first cell) to this cell's centre, i.e. at ``x_slip`` = x_c + dx/2 (x_c + dx/4 for i = 0);
+``FastsimCells.x_slip`` gives it. The pressure peak is normalised so that the grid sum of pz dA is N exactly.
+
+Known properties of Kalker's FASTSIM kept here (docs/slip_velocity.md): with three flexibilities the traction
+in full slip points along the scaled creepage (xi/L1, eta/L2), not along (xi, eta) (CONTACT blends towards
+one flexibility at large creepage; wearlib does not); forces converge at second order for pure creepage and
+at first order where the slip direction turns (spin): 0.3 % from 40 x 40 to 80 x 80 for the geometry.md
+spin case, 0.7-0.8 % for a spin-dominated case.
 
 Kernel for other numba code: ``fastsim_patch_nb`` (preallocated (ny, nx) cell arrays); batched patches:
 ``fastsim_batch`` (numba, ``parallel=True``, prange over patches).
