@@ -220,3 +220,24 @@ def test_writer_refuses_wrong_extension(tmp_path):
     with pytest.raises(ProfileError, match=r"\.prr"):
         write_profile(uic60(n_points=101), tmp_path / "r.prw")
     assert not (tmp_path / "r.prw").exists()
+
+
+def test_round_trip_is_exact_for_arbitrary_floats(tmp_path_factory):
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    folder = tmp_path_factory.mktemp("rt")
+
+    @settings(max_examples=15, deadline=None)
+    @given(st.lists(st.floats(min_value=0.01, max_value=1.0), min_size=20, max_size=60),
+           st.floats(min_value=-0.06, max_value=-0.02), st.integers(min_value=0, max_value=2**32 - 1))
+    def check(weights, start, seed):
+        w = np.asarray(weights)
+        y = start + 0.06 * np.cumsum(w) / w.sum()
+        z = np.random.default_rng(seed).uniform(0.0, 0.02, y.size)
+        p = Profile(y, z, "rail", "rt")
+        for ext in (".csv", ".prr"):
+            q = read_profile(write_profile(p, folder / f"p{ext}"))
+            assert np.array_equal(q.y, p.y) and np.array_equal(q.z, p.z)
+
+    check()

@@ -76,3 +76,21 @@ def test_curvature_is_piecewise_constant_up_to_the_junctions():
         y = np.linspace(lo + 0.03, hi - 0.03, 400) * 1e-3  # up to 0.03 mm from each junction
         for sign in (1, -1):
             assert np.max(np.abs(r.curvature_at(sign * y) - k * 1e3)) < 0.01 * max(k * 1e3, 1.0), (lo, hi)
+
+
+def test_deinclined_ignores_where_the_stored_origin_is():
+    r = uic60(n_points=1201, depth=0.035)
+    ri = r.inclined(1 / 40)
+    yq = np.linspace(-0.036, 0.036, 401)
+    for dy, dz in ((0.0, 0.0), (-0.0075, 0.0001), (0.012, -0.002)):
+        moved = Profile(ri.y + dy, ri.z + dz, "rail", "moved", inclination=1 / 40)
+        back = moved.deinclined()
+        assert np.max(np.abs(back.z_at(yq) - r.z_at(yq))) < 1e-9
+
+
+def test_arclength_resampling_of_the_flanks():
+    r = uic60(n_points=801)
+    q = r.resample_arclength(0.2e-3)
+    seg = np.hypot(np.diff(q.y), np.diff(q.z))
+    assert seg.max() <= 0.2e-3 and np.ptp(seg) < 1e-7  # uniform also on the near-vertical 1:20 flanks
+    assert abs(q.length - r.length) < 1e-9
