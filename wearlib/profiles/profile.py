@@ -8,8 +8,8 @@ Coordinates (DESIGN.md section 3, docs/profiles.md):
   A rail whose stored points are inclined carries that slope in ``inclination``; ``deinclined()`` gives it
   as drawn.
 
-In both kinds z grows *away from the body's material* for the wheel (radius increase) and *into the
-material* for the rail (depth below the crown): both are "downwards" in the running position.
+The wheel's z grows away from its material (radius increase), the rail's z into its material (depth below
+the crown): in the running position both point downwards.
 
 The interpolant is a parametric cubic spline (y(t), z(t)) through the points, t = cumulative chord length,
 so near-vertical parts (rail flanks, flange back) stay well conditioned; ``z_at``, ``slope_at`` and

@@ -34,7 +34,8 @@ def _tangent_centres() -> tuple[NDArray[np.float64], NDArray[np.float64]]:
 
 
 C2, C3 = _tangent_centres()
-# Normal angle phi (from the downward... crown normal, towards +y) at the ends of each arc.
+# Angle phi of the arc radius (0 at the crown, growing towards +y) at the junctions; the point of an arc with
+# centre c and radius R at angle phi is c + R (sin phi, -cos phi) (z downwards).
 PHI12 = float(np.arctan2(C2[0] - _C1[0], _C1[1] - C2[1]))  # R300 -> R80 (direction c1 -> c2)
 PHI23 = float(np.arctan2(C3[0] - C2[0], C2[1] - C3[1]))  # R80 -> R13
 PHI34 = float(np.arctan2(1.0, FLANK_SLOPE))  # R13 -> flank: the normal of a 1:20 line, atan(20)
