@@ -239,7 +239,8 @@ def iteration_figure(*, current, new, wear_grid: np.ndarray, wear_depth: Mapping
     return fig
 
 
-def write_iteration_report(paths: str | os.PathLike[str] | list[str | os.PathLike[str]], **inputs: Any) -> list[Path]:
+def write_iteration_report(paths: str | os.PathLike[str] | list[str | os.PathLike[str]], *, dpi: int = 130,
+                           **inputs: Any) -> list[Path]:
     """Build :func:`iteration_figure` from ``inputs`` and write it to ``paths`` (e.g. [png, svg]) atomically."""
     fig = iteration_figure(**inputs)
-    return save_figure(fig, paths)
+    return save_figure(fig, paths, dpi=dpi)

@@ -386,6 +386,7 @@ def write_summary(
     benchmark_paths: Sequence[str | os.PathLike[str]] = (),
     benchmark_root: str | os.PathLike[str] | None = None,
     update_config: Mapping[str, Any] | None = None,
+    dpi: int = 130,
 ) -> dict[str, Any]:
     """Build the whole summary and write the requested ``outputs`` (each optional), atomically:
 
@@ -412,11 +413,11 @@ def write_summary(
     if "evolution" in outputs:
         grouped = group_metrics_paths(profile_paths) if profile_paths else {}
         fig = profile_evolution_figure({s: [str(p) for p in ps] for s, ps in grouped.items()}, initial=initial)
-        save_figure(fig, [outputs["evolution"]])
+        save_figure(fig, [outputs["evolution"]], dpi=dpi)
     if "metrics_figure" in outputs:
-        save_figure(metrics_figure(table, update_config, initial=initial_metrics), [outputs["metrics_figure"]])
+        save_figure(metrics_figure(table, update_config, initial=initial_metrics), [outputs["metrics_figure"]], dpi=dpi)
     if "limits_figure" in outputs:
-        save_figure(distance_to_limit_figure(limits), [outputs["limits_figure"]])
+        save_figure(distance_to_limit_figure(limits), [outputs["limits_figure"]], dpi=dpi)
     if "timings_figure" in outputs:
-        save_figure(timings_figure(timings), [outputs["timings_figure"]])
+        save_figure(timings_figure(timings), [outputs["timings_figure"]], dpi=dpi)
     return {"metrics": table, "limits": limits, "timings": timings}

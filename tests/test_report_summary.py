@@ -1,0 +1,126 @@
+"""Campaign summary (wearlib/report/summary.py): tables, distance to the first limit, timings, figures."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from wearlib.report.summary import (
+    distance_to_limit,
+    distance_to_limit_table,
+    group_metrics_paths,
+    metrics_table,
+    read_benchmark,
+    timing_table,
+    write_summary,
+)
+from wearlib.update.metrics import write_metrics
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+BENCH_HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
+
+
+def _series(sd_per_km=-0.01, n=4, step_km=100.0, status_last="last-iteration", conicity=(0.1, 0.15, 0.2, 0.25)):
+    """Metrics of n steps of step_km with Sd falling linearly from 32.5 mm."""
+    out = []
+    for k in range(n):
+        dist = (k + 1) * step_km * 1e3
+        out.append({"iteration": k, "status": "continue" if k < n - 1 else status_last,
+                    "start_distance_m": k * step_km * 1e3, "step_distance_m": step_km * 1e3,
+                    "cumulative_distance_m": dist, "max_depth_m": 1e-4, "Sd_m": (32.5 + sd_per_km * dist / 1e3) / 1e3,
+                    "Sh_m": 0.028, "qR_m": 0.0108, "conicity_3mm": conicity[k], "conicity_distance_m": k * step_km * 1e3,
+                    "limits_reached": [], "reason": ""})
+    return out
+
+
+def test_extrapolated_distance_to_a_linear_limit():
+    rows = metrics_table({"global": _series()})
+    d = distance_to_limit(rows, initial={"Sd_m": 0.0325, "Sh_m": 0.028, "qR_m": 0.0108}).set_index("quantity")
+    # Sd = 32.5 - 0.01 mm/km x: reaches 22 mm at 1050 km
+    assert d.loc["Sd", "method"] == "extrapolated"
+    assert d.loc["Sd", "distance_m"] == pytest.approx(1050e3, rel=1e-9)
+    # conicity 0.1 + 0.05 per 100 km from 0 km: reaches 0.4 at 600 km
+    assert d.loc["conicity", "distance_m"] == pytest.approx(600e3, rel=1e-9)
+    assert d.loc["Sh", "method"] == "none" and np.isnan(d.loc["Sh", "distance_m"])  # constant: no trend
+
+
+def test_observed_crossing_is_interpolated_and_first_limit_marked():
+    series = _series(sd_per_km=-0.04, n=4, step_km=100.0)  # 28.5, 24.5, 20.5 (crossed), 16.5 mm
+    for m in series[2:]:
+        m["status"] = "limit-reached" if m is series[2] else "stopped"
+    table = distance_to_limit_table({"local-three": series, "global": _series()})
+    lt = table[table["strategy"] == "local-three"].set_index("quantity")
+    assert lt.loc["Sd", "method"] == "observed"
+    assert lt.loc["Sd", "distance_m"] == pytest.approx(262.5e3, rel=1e-9)  # 24.5 -> 20.5 mm between 200, 300 km
+    assert lt.loc["Sd", "first"] and not lt.loc["conicity", "first"]
+    g = table[table["strategy"] == "global"].set_index("quantity")
+    assert g.loc["conicity", "first"]  # 600 km before Sd's 1050 km (Sd from the steps only here)
+
+
+def test_benchmark_files_and_timing_table(tmp_path):
+    root = tmp_path / "benchmarks"
+    files = []
+    for rule, secs in (("simulate", [10.0, 12.0]), ("wear", [1.5])):
+        for k, s in enumerate(secs):
+            p = root / rule / "global" / f"iter_{k:03d}.tsv"
+            p.parent.mkdir(parents=True, exist_ok=True)
+            p.write_text(BENCH_HEADER + f"{s:.4f}\t0:00:{int(s):02d}\t{100 + k:.2f}\t1\t1\t1\t0\t0\t50\t{s}\n")
+            files.append(p)
+    t = timing_table(files, root=root).set_index("rule")
+    assert t.loc["simulate", "jobs"] == 2 and t.loc["simulate", "total_s"] == pytest.approx(22.0)
+    assert t.loc["simulate", "max_s"] == pytest.approx(12.0) and t.loc["simulate", "max_rss_mb"] == pytest.approx(101.0)
+    assert t.loc["wear", "mean_s"] == pytest.approx(1.5)
+    bad = tmp_path / "bad.tsv"
+    bad.write_text("time\n1\n")
+    with pytest.raises(ValueError, match="bad.tsv"):
+        read_benchmark(bad)
+
+
+def test_group_paths_by_strategy_and_iteration(tmp_path):
+    paths = [tmp_path / "c" / s / f"iter_{i:03d}" / "metrics.json" for s in ("b", "a") for i in (10, 2)]
+    g = group_metrics_paths(paths)
+    assert list(g["a"]) == [tmp_path / "c" / "a" / "iter_002" / "metrics.json",
+                            tmp_path / "c" / "a" / "iter_010" / "metrics.json"]
+    with pytest.raises(ValueError, match="iter_"):
+        group_metrics_paths([tmp_path / "x" / "metrics.json"])
+
+
+def test_write_summary_files(tmp_path):
+    from wearlib.profiles import s1002, write_profile
+
+    wheel = s1002()
+    write_profile(wheel, tmp_path / "initial" / "wheel.csv")
+    metrics, profiles = [], []
+    for strategy in ("global", "local-three"):
+        for m in _series():
+            d = tmp_path / strategy / f"iter_{m['iteration']:03d}"
+            write_metrics(m, d / "metrics.json")
+            z = wheel.z - 1e-5 * (m["iteration"] + 1) * np.exp(-(((wheel.y + 0.036) / 0.003) ** 2))
+            write_profile(wheel.with_points(wheel.y, z), d / "profile_worn.csv")
+            metrics.append(d / "metrics.json")
+            profiles.append(d / "profile_worn.csv")
+    bench = tmp_path / "benchmarks" / "update" / "global" / "iter_000.tsv"
+    bench.parent.mkdir(parents=True)
+    bench.write_text(BENCH_HEADER + "0.5\t0:00:00\t80\t1\t1\t1\t0\t0\t50\t0.4\n")
+    out = tmp_path / "summary"
+    names = {"metrics": "metrics.csv", "limits": "distance_to_limit.csv", "timings": "timings.csv",
+             "evolution": "profile_evolution.png", "metrics_figure": "metrics.svg",
+             "limits_figure": "distance_to_limit.png", "timings_figure": "timings.png"}
+    res = write_summary({k: out / v for k, v in names.items()}, metrics_paths=metrics, profile_paths=profiles,
+                        initial_profile=tmp_path / "initial" / "wheel.csv", benchmark_paths=[bench],
+                        benchmark_root=tmp_path / "benchmarks", dpi=40)
+    for name in names.values():
+        p = out / name
+        assert p.stat().st_size > 40, name
+        if name.endswith(".png"):
+            assert p.read_bytes()[:8] == PNG_MAGIC
+    assert "</svg>" in (out / "metrics.svg").read_text()
+    table = pd.read_csv(out / "metrics.csv")
+    assert len(table) == 8 and set(table["strategy"]) == {"global", "local-three"}
+    limits = pd.read_csv(out / "distance_to_limit.csv")
+    sd = limits[(limits["strategy"] == "global") & (limits["quantity"] == "Sd")].iloc[0]
+    # the initial S1002 (Sd 32.5 mm at 0 km) joins the series: still the 1050 km line
+    assert sd["distance_m"] == pytest.approx(1050e3, rel=1e-3)
+    assert res["timings"].iloc[0]["rule"] == "update"
+    assert sorted(p.name for p in out.iterdir()) == sorted(names.values())  # no temporary files left
