@@ -159,12 +159,12 @@ def point_gap_nb(yw, pc, qc, cr, sr, prm, wv, wd, rv, rd, normal, t0=0.0):
 
 
 @njit(cache=True)
-def refine_min_nb(a, b, pc, qc, cr, sr, prm, wv, wd, rv, rd, normal):
+def refine_min_nb(a, b, pc, qc, cr, sr, prm, wv, wd, rv, rd, normal, tol=1e-10):
     """Brent's minimisation of the gap over yw in [a, b] (parabolic steps, golden fallback); (yw, gap).
 
-    Brent (1973), Algorithms for minimization without derivatives, ch. 5; tolerance 1e-10 m in yw.
+    Brent (1973), Algorithms for minimization without derivatives, ch. 5; ``tol`` in yw (m). Near a minimum
+    the gap is quadratic in yw, so a position tolerance of 1e-8 m already gives the gap to about 1e-16 m.
     """
-    tol = 1e-10
     x = w = v = a + GOLDEN * (b - a)
     fx = fw = fv = point_gap_nb(x, pc, qc, cr, sr, prm, wv, wd, rv, rd, normal)
     d = 0.0
@@ -236,94 +236,171 @@ def gap_profile_nb(pc, qc, cr, sr, prm, wv, wd, rv, rd, normal, out, stride=1):
 
 
 @njit(cache=True)
-def min_vertical_gap_nb(pc, qc, cr, sr, prm, wv, wd, rv, rd, work, stride):
-    """Smallest vertical gap between the wheel and the rail.
+def scan_candidates_nb(pc, qc, cr, sr, prm, wv, wd, rv, rd, work, stride, centres):
+    """Full vertical-gap scan: the (up to) ``centres.size`` lowest local minima, refined; returns (min, count).
 
-    Scanned every ``stride`` nodes; the two lowest local minima of the scan are refined between their
-    neighbouring scan points and the lowest refined value is returned.
+    ``centres`` receives the refined positions yw of those minima.
     """
     m = gap_profile_nb(pc, qc, cr, sr, prm, wv, wd, rv, rd, False, work, stride)
     yw0 = prm[P_YW0]
     h = prm[P_HW] * stride
     best = BIG_GAP
-    for _ in range(2):
+    nc = 0
+    for _ in range(centres.shape[0]):
         k = -1
         for j in range(m):
             if work[j] < BIG_GAP and (k < 0 or work[j] < work[k]):
-                # local minimum of the scan (ends count: the refinement stays inside the wheel)
                 if (j == 0 or work[j] <= work[j - 1]) and (j == m - 1 or work[j] <= work[j + 1]):
                     k = j
         if k < 0:
             break
         lo = max(k - 1, 0)
         hi = min(k + 1, m - 1)
-        yw, g = refine_min_nb(yw0 + lo * h, yw0 + hi * h, pc, qc, cr, sr, prm, wv, wd, rv, rd, False)
-        g = min(g, work[k])
+        yw, g = refine_min_nb(yw0 + lo * h, yw0 + hi * h, pc, qc, cr, sr, prm, wv, wd, rv, rd, False, 1e-8)
+        if work[k] < g:
+            yw = yw0 + k * h
+            g = work[k]
+        centres[nc] = yw
+        nc += 1
         if g < best:
             best = g
-        work[k] = BIG_GAP + 1.0  # exclude it from the next round
+        # exclude this basin (the monotone slopes on either side) from the next round
+        j = k - 1
+        while j >= 0 and work[j] < BIG_GAP and work[j] >= work[j + 1]:
+            work[j + 1] = BIG_GAP + 1.0
+            j -= 1
+        j = k + 1
+        while j < m and work[j] < BIG_GAP and work[j] >= work[j - 1]:
+            work[j - 1] = BIG_GAP + 1.0
+            j += 1
+        work[k] = BIG_GAP + 1.0
+    return best, nc
+
+
+@njit(cache=True)
+def window_min_nb(pc, qc, cr, sr, prm, wv, wd, rv, rd, centres, nc, half):
+    """Smallest vertical gap near the tracked minima: Brent within +-half of each centre (re-centred when
+    the minimum sits on a window edge); the centres follow the minima."""
+    ylo = prm[P_YW0]
+    yhi = ylo + prm[P_HW] * (wv.shape[0] - 1)
+    best = BIG_GAP
+    for c in range(nc):
+        yc = centres[c]
+        g = BIG_GAP
+        for _ in range(4):
+            a = max(yc - half, ylo)
+            b = min(yc + half, yhi)
+            yc, g = refine_min_nb(a, b, pc, qc, cr, sr, prm, wv, wd, rv, rd, False, 1e-8)
+            edge = 1e-3 * half
+            if (yc - a > edge or a <= ylo) and (b - yc > edge or b >= yhi):
+                break
+        centres[c] = yc
+        if g < best:
+            best = g
     return best
 
 
 @njit(cache=True)
-def roll_residual_nb(u, phi, pl, wvl, wdl, rvl, rdl, pr, wvr, wdr, rvr, rdr, work_l, work_r, stride):
-    """Left minus right smallest vertical gap, wheelset centre at the nominal height r0; also both gaps."""
+def _residual_windowed(u, phi, pl, wvl, wdl, rvl, rdl, pr, wvr, wdr, rvr, rdr, cl, nl, cr_, nr, half):
     c = math.cos(phi)
     s = math.sin(phi)
-    gl = min_vertical_gap_nb(u, pl[P_R0], c, s, pl, wvl, wdl, rvl, rdl, work_l, stride)
-    gr = min_vertical_gap_nb(-u, pr[P_R0], c, -s, pr, wvr, wdr, rvr, rdr, work_r, stride)
+    gl = window_min_nb(u, pl[P_R0], c, s, pl, wvl, wdl, rvl, rdl, cl, nl, half)
+    gr = window_min_nb(-u, pr[P_R0], c, -s, pr, wvr, wdr, rvr, rdr, cr_, nr, half)
     return gl - gr, gl, gr
 
 
 @njit(cache=True)
-def solve_roll_nb(u, pl, wvl, wdl, rvl, rdl, pr, wvr, wdr, rvr, rdr, work_l, work_r, lever, stride, phi0):
+def solve_roll_nb(u, pl, wvl, wdl, rvl, rdl, pr, wvr, wdr, rvr, rdr, work_l, work_r, lever, stride, phi0, cl,
+                  cr_, ncand):
     """Roll angle at which both wheels touch their rails after the same drop; returns (phi, drop, ok).
 
-    The residual f(phi) = G_left - G_right rises with phi at about ``lever`` (the distance between the two
-    contact points, m/rad); a fixed-slope step brackets the root, then the Illinois variant of regula falsi
-    converges to |f| < 1e-12 m.
+    f(phi) = G_left(phi) - G_right(phi), G the smallest vertical gap with the wheelset centre at the nominal
+    height (the vertical gap is exactly the drop that brings a wheel into contact). f rises with phi at about
+    ``lever`` (m/rad, the distance between the contact points): a fixed-slope step from phi0 brackets the
+    root, then the Illinois variant of regula falsi converges to |f| < 1e-12 m. The two lowest minima of a
+    full scan are followed in windows during the iteration; a full scan at the converged roll checks that no
+    other part of either wheel comes closer (else the solve restarts from there with the new minima).
+    ``cl``/``cr_`` (size 2) hold the tracked minima; ``ncand[0:2]`` their counts (> 0: start from them, as
+    the previous shift left them; 0: start with a full scan). Both are updated.
     """
-    a = phi0
-    fa, gl, gr = roll_residual_nb(u, a, pl, wvl, wdl, rvl, rdl, pr, wvr, wdr, rvr, rdr, work_l, work_r, stride)
-    if gl >= BIG_GAP or gr >= BIG_GAP:
-        return np.nan, np.nan, False
-    if fa == 0.0:
-        return a, gl, True
-    b = a - fa / lever
-    fb, gl, gr = roll_residual_nb(u, b, pl, wvl, wdl, rvl, rdl, pr, wvr, wdr, rvr, rdr, work_l, work_r, stride)
-    grow = 1.0
-    it = 0
-    while fa * fb > 0.0:
-        it += 1
-        if it > 60 or abs(b - phi0) > 0.2 or gl >= BIG_GAP or gr >= BIG_GAP:
-            return np.nan, np.nan, False
-        grow *= 1.6
-        a = b
-        fa = fb
-        b = a - grow * fa / lever
-        fb, gl, gr = roll_residual_nb(u, b, pl, wvl, wdl, rvl, rdl, pr, wvr, wdr, rvr, rdr, work_l, work_r, stride)
-    if fb == 0.0:
-        return b, 0.5 * (gl + gr), True
-    side = 0
-    c = b
-    for _ in range(200):
-        c = (a * fb - b * fa) / (fb - fa)
-        fc, gl, gr = roll_residual_nb(u, c, pl, wvl, wdl, rvl, rdl, pr, wvr, wdr, rvr, rdr, work_l, work_r, stride)
-        if abs(fc) < 1e-12 or abs(b - a) < 1e-15:
-            return c, 0.5 * (gl + gr), True
-        if fc * fb > 0.0:
-            b = c
-            fb = fc
-            if side == -1:
-                fa *= 0.5
-            side = -1
+    half = 2.0 * stride * pl[P_HW]
+    start = phi0
+    for _round in range(4):
+        c0 = math.cos(start)
+        s0 = math.sin(start)
+        nl = ncand[0]
+        nr = ncand[1]
+        if _round > 0 or nl == 0 or nr == 0:
+            gl, nl = scan_candidates_nb(u, pl[P_R0], c0, s0, pl, wvl, wdl, rvl, rdl, work_l, stride, cl)
+            gr, nr = scan_candidates_nb(-u, pr[P_R0], c0, -s0, pr, wvr, wdr, rvr, rdr, work_r, stride, cr_)
+            ncand[0] = nl
+            ncand[1] = nr
         else:
-            a = c
-            fa = fc
-            if side == 1:
-                fb *= 0.5
-            side = 1
-    return c, 0.5 * (gl + gr), True
+            f0, gl, gr = _residual_windowed(u, start, pl, wvl, wdl, rvl, rdl, pr, wvr, wdr, rvr, rdr, cl, nl,
+                                            cr_, nr, half)
+        if nl == 0 or nr == 0 or gl >= BIG_GAP or gr >= BIG_GAP:
+            ncand[0] = 0
+            ncand[1] = 0
+            return np.nan, np.nan, False
+        a = start
+        fa = gl - gr
+        phi = a
+        drop = 0.5 * (gl + gr)
+        if fa != 0.0:
+            b = a - fa / lever
+            fb, gl, gr = _residual_windowed(u, b, pl, wvl, wdl, rvl, rdl, pr, wvr, wdr, rvr, rdr, cl, nl, cr_,
+                                            nr, half)
+            grow = 1.0
+            it = 0
+            while fa * fb > 0.0:
+                it += 1
+                if it > 60 or abs(b - start) > 0.2 or gl >= BIG_GAP or gr >= BIG_GAP:
+                    ncand[0] = 0
+                    ncand[1] = 0
+                    return np.nan, np.nan, False
+                grow *= 1.6
+                a = b
+                fa = fb
+                b = a - grow * fa / lever
+                fb, gl, gr = _residual_windowed(u, b, pl, wvl, wdl, rvl, rdl, pr, wvr, wdr, rvr, rdr, cl, nl,
+                                                cr_, nr, half)
+            phi = b
+            drop = 0.5 * (gl + gr)
+            side = 0
+            if fb != 0.0:
+                for _ in range(200):
+                    c = (a * fb - b * fa) / (fb - fa)
+                    fc, gl, gr = _residual_windowed(u, c, pl, wvl, wdl, rvl, rdl, pr, wvr, wdr, rvr, rdr, cl,
+                                                    nl, cr_, nr, half)
+                    phi = c
+                    drop = 0.5 * (gl + gr)
+                    if abs(fc) < 1e-12 or abs(b - a) < 1e-15:
+                        break
+                    if fc * fb > 0.0:
+                        b = c
+                        fb = fc
+                        if side == -1:
+                            fa *= 0.5
+                        side = -1
+                    else:
+                        a = c
+                        fa = fc
+                        if side == 1:
+                            fb *= 0.5
+                        side = 1
+        # check: no other part of either wheel is closer than the tracked minima at the converged roll
+        c1 = math.cos(phi)
+        s1 = math.sin(phi)
+        fl, nl2 = scan_candidates_nb(u, pl[P_R0], c1, s1, pl, wvl, wdl, rvl, rdl, work_l, stride, cl)
+        fr, nr2 = scan_candidates_nb(-u, pr[P_R0], c1, -s1, pr, wvr, wdr, rvr, rdr, work_r, stride, cr_)
+        ncand[0] = nl2
+        ncand[1] = nr2
+        if fl >= drop - 1e-11 and fr >= drop - 1e-11:
+            return phi, drop, True
+        start = phi
+    ncand[0] = 0
+    ncand[1] = 0
+    return np.nan, np.nan, False
 
 
 @njit(cache=True)
@@ -350,7 +427,7 @@ def side_patches_nb(pc, qc, cr, sr, prm, wv, wd, w2, rv, rd, r2, normal, thresho
     # interior local minima within the threshold
     nc = 0
     for i in range(1, n - 1):
-        if work[i] <= work[i - 1] and work[i] < work[i + 1] and work[i] - gmin <= threshold:
+        if work[i] <= work[i - 1] and work[i] <= work[i + 1] and work[i] - gmin <= threshold:
             cand[nc] = i
             nc += 1
     if nc == 0:
@@ -429,13 +506,16 @@ def table_nb(shifts, pl, wvl, wdl, w2l, rvl, rdl, r2l, pr, wvr, wdr, w2r, rvr, r
     cand_l = np.empty(wvl.shape[0], dtype=np.int64)
     cand_r = np.empty(wvr.shape[0], dtype=np.int64)
     phi0 = 0.0
+    cl = np.empty(2)
+    cr_ = np.empty(2)
+    ncand = np.zeros(2, dtype=np.int64)
     for k in range(shifts.shape[0]):
         u = shifts[k]
         phi, drop, ok = solve_roll_nb(u, pl, wvl, wdl, rvl, rdl, pr, wvr, wdr, rvr, rdr, work_l, work_r, lever,
-                                      roll_stride, phi0)
+                                      roll_stride, phi0, cl, cr_, ncand)
         if not ok and phi0 != 0.0:
             phi, drop, ok = solve_roll_nb(u, pl, wvl, wdl, rvl, rdl, pr, wvr, wdr, rvr, rdr, work_l, work_r,
-                                          lever, roll_stride, 0.0)
+                                          lever, roll_stride, 0.0, cl, cr_, ncand)
         if not ok:
             counts[k, 0] = 0
             counts[k, 1] = 0

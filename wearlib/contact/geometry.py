@@ -99,8 +99,8 @@ ARRAY_FIELDS: tuple[str, ...] = (
 )
 DEFAULT_SHIFTS = np.round(np.arange(-300, 301) * 0.05e-3, 12)  # -15 ... +15 mm by 0.05 mm (601 shifts)
 MAX_KERNEL_PATCHES = 8
-SCAN_STRIDE = 2  # the gap is scanned every 2nd grid node (0.2 mm), minima refined between scan points
-ROLL_SCAN_STRIDE = 4  # the roll solve scans the vertical gap every 0.4 mm, refining the lowest minima
+SCAN_STRIDE = 4  # the gaps are scanned every 4th grid node (0.4 mm); minima are refined between scan points
+ROLL_SCAN_STRIDE = 4
 
 
 @dataclass(frozen=True)
