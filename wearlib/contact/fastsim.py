@@ -211,7 +211,6 @@ def _patch(a, b, xi, eta, phi, N, mu, G, C11, C22, C23, V, nx, ny, flex_code, bn
         aj = a * math.sqrt(1.0 - (y / b) ** 2)
         dx = 2.0 * aj / nx
         dA = dx * dy
-        aj2 = aj * aj
         # rigid slip / L, x part constant along the strip
         kxs = kx - kphi * y
         sx = xi - phi * y
@@ -230,7 +229,7 @@ def _patch(a, b, xi, eta, phi, N, mu, G, C11, C22, C23, V, nx, ny, flex_code, bn
             xm = 0.5 * (xp + xc)  # step midpoint: exact increment for the linear rigid slip
             pHx = pxp - step * kxs
             pHy = pyp - step * (ky + kphi * xm)
-            rc = (aj2 - xc * xc) * inv_a2
+            rc = (aj * aj - xc * xc) * inv_a2
             pzc = p0 * math.sqrt(rc) if elliptic else p0 * rc
             g = mu * pzc  # traction bound at the cell centre
             pH2 = pHx * pHx + pHy * pHy
@@ -283,6 +282,95 @@ def _patch(a, b, xi, eta, phi, N, mu, G, C11, C22, C23, V, nx, ny, flex_code, bn
 
 
 @njit(cache=True)
+def _patch_forces(a, b, xi, eta, phi, N, mu, G, C11, C22, C23, nx, ny, bnd_code, st):
+    """Forces only (the batch path): the arithmetic of ``_patch`` operation for operation (bit-identical
+    results), with the strips interleaved (cell i of every strip, then cell i + 1) so that the independent
+    strips overlap in the CPU instead of one strip's serial chain. ``st``: scratch (10, ny)."""
+    if not (a > 0.0 and b > 0.0 and N > 0.0):
+        return 0.0, 0.0, 0.0, 1.0
+    L1 = 8.0 * a / (3.0 * C11 * G)
+    L2 = 8.0 * a / (3.0 * C22 * G)
+    L3 = math.pi * a * math.sqrt(a / b) / (4.0 * C23 * G)
+    elliptic = bnd_code == BOUND_ELLIPTIC
+    s_x = 0.0
+    for i in range(nx):
+        t = 1.0 - (2.0 * i + 1.0) / nx
+        s_x += math.sqrt(1.0 - t * t) if elliptic else 1.0 - t * t
+    dy = 2.0 * b / ny
+    s_tot = 0.0
+    for j in range(ny):
+        yb = -1.0 + (j + 0.5) * dy / b
+        rj = 1.0 - yb * yb
+        s_tot += (2.0 * a * math.sqrt(rj) / nx) * dy * (math.sqrt(rj) if elliptic else rj)
+    p0 = N / (s_tot * s_x)
+    kx = xi / L1
+    ky = eta / L2
+    kphi = phi / L3
+    inv_a2 = 1.0 / (a * a)
+    AJ = st[0]
+    DX = st[1]
+    KXS = st[2]
+    PX = st[3]
+    PY = st[4]
+    XP = st[5]
+    SPX = st[6]
+    SPY = st[7]
+    SXPY = st[8]
+    NADH = st[9]
+    for j in range(ny):
+        y = -b + (j + 0.5) * dy
+        aj = a * math.sqrt(1.0 - (y / b) ** 2)
+        AJ[j] = aj
+        DX[j] = 2.0 * aj / nx
+        KXS[j] = kx - kphi * y
+        PX[j] = 0.0
+        PY[j] = 0.0
+        XP[j] = aj
+        SPX[j] = 0.0
+        SPY[j] = 0.0
+        SXPY[j] = 0.0
+        NADH[j] = 0.0
+    for i in range(nx):
+        for j in range(ny):
+            aj = AJ[j]
+            xc = aj - (i + 0.5) * DX[j]
+            xp = XP[j]
+            step = xp - xc
+            xm = 0.5 * (xp + xc)
+            pHx = PX[j] - step * KXS[j]
+            pHy = PY[j] - step * (ky + kphi * xm)
+            rc = (aj * aj - xc * xc) * inv_a2
+            g = mu * (p0 * math.sqrt(rc) if elliptic else p0 * rc)
+            pH2 = pHx * pHx + pHy * pHy
+            if pH2 > g * g:
+                lam = g / math.sqrt(pH2)
+                pHx = lam * pHx
+                pHy = lam * pHy
+            else:
+                NADH[j] += 1.0
+            SPX[j] += pHx
+            SPY[j] += pHy
+            SXPY[j] += xc * pHy
+            PX[j] = pHx
+            PY[j] = pHy
+            XP[j] = xc
+    Fx = 0.0
+    Fy = 0.0
+    Mz = 0.0
+    area = 0.0
+    area_adh = 0.0
+    for j in range(ny):
+        y = -b + (j + 0.5) * dy
+        dA = DX[j] * dy
+        Fx += SPX[j] * dA
+        Fy += SPY[j] * dA
+        Mz += (SXPY[j] - y * SPX[j]) * dA
+        area += nx * dA
+        area_adh += NADH[j] * dA
+    return Fx, Fy, Mz, area_adh / area
+
+
+@njit(cache=True)
 def fastsim_patch_nb(a, b, xi, eta, phi, N, mu, G, C11, C22, C23, V, nx, ny, flex_code, bound_code,
                      pz, px, py, wx, wy, w, slip):
     """FASTSIM on one patch for other numba code (the local wear calls it).
@@ -302,13 +390,12 @@ def fastsim_batch_nb(a, b, xi, eta, phi, N, mu, V, G, nu, nx, ny, flex_code, bnd
                      Fx, Fy, Mz, adhesion):
     """FASTSIM over 1-D arrays of patches (parallel over patches); results into Fx, Fy, Mz, adhesion."""
     m = a.size
-    d2 = np.zeros((1, 1))
-    d8 = np.zeros((1, 1), dtype=np.uint8)
     for k in prange(m):
         g = a[k] / b[k] if (a[k] > 0.0 and b[k] > 0.0) else 1.0
         c11, c22, c23, _ = kalker_coefficients_nb(g, nu)
-        fx, fy, mz, ad = _patch(a[k], b[k], xi[k], eta[k], phi[k], N[k], mu[k], G, c11, c22, c23, V[k],
-                                nx, ny, flex_code, bnd_code, False, d2, d2, d2, d2, d2, d2, d8)
+        st = np.empty((10, ny))
+        fx, fy, mz, ad = _patch_forces(a[k], b[k], xi[k], eta[k], phi[k], N[k], mu[k], G, c11, c22, c23,
+                                       nx, ny, bnd_code, st)
         Fx[k] = fx
         Fy[k] = fy
         Mz[k] = mz
