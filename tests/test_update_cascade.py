@@ -127,3 +127,28 @@ def test_limit_reached_stops_the_cascade(wheel):
         pass_through(wheel, {"status": "continue"}, 1)
     with pytest.raises(ValueError, match="iteration"):
         update_iteration(wheel, GRID, _wear(), MISSION, iteration=4, max_iterations=4)
+
+
+def test_unmeasurable_flange_is_unstable_not_an_exception(wheel, monkeypatch):
+    import wearlib.update.cascade as cascade
+    from wearlib.profiles import ProfileError
+
+    def broken(_profile):
+        raise ProfileError("worn", "", "no flange face 10 mm above the taping line")
+
+    monkeypatch.setattr(cascade, "flange_metrics_si", broken)
+    _, m = update_iteration(wheel, GRID, _wear(), MISSION, iteration=0, max_iterations=3)
+    assert m["status"] == "unstable" and "flange metrics cannot be measured" in m["reason"]
+    assert m["Sd_m"] is None
+
+
+def test_no_wear_cannot_size_a_max_depth_step(wheel):
+    zero = {"ws1_left": np.zeros_like(GRID), "ws1_right": np.zeros_like(GRID)}
+    new, m = update_iteration(wheel, GRID, zero, MISSION, iteration=0, max_iterations=3)
+    assert m["status"] == "unstable" and "no wear" in m["reason"]
+    assert m["cumulative_distance_m"] == 0.0
+    np.testing.assert_array_equal(new.z, wheel.z)
+    # a fixed-distance step with no wear is a valid, empty step
+    _, m = update_iteration(wheel, GRID, zero, MISSION, iteration=0, max_iterations=3,
+                            config={"step_control": "distance"})
+    assert m["status"] == "continue" and m["max_depth_m"] == 0.0 and m["step_distance_m"] == pytest.approx(1e6)

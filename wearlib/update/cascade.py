@@ -69,7 +69,11 @@ def _profile_metrics(new, current, si: Mapping[str, float]) -> dict[str, Any]:
     y = np.asarray(new.y, dtype=float)
     z_new = np.asarray(new.z, dtype=float)
     z_old = np.asarray(current.z, dtype=float)
-    out: dict[str, Any] = dict(flange_metrics_si(new))
+    out: dict[str, Any] = {"flange_metrics_error": None}
+    try:
+        out.update(flange_metrics_si(new))
+    except ValueError as exc:  # ProfileError: e.g. no flange face at 10 mm above the taping line any more
+        out.update(Sd_m=None, Sh_m=None, qR_m=None, flange_metrics_error=str(exc))
     zone = _zone(y, si)
     k_new = profile_curvature(y, z_new)
     k_old = profile_curvature(y, z_old)

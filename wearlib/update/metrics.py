@@ -4,7 +4,7 @@ Every value is SI and its key names its unit (``_m``, ``_m2``, ``_per_m``); the 
 Status, in order of precedence:
 
 - ``unstable``: the update was refused (fold, self-intersection, a profile the Profile class rejects, no
-  wear to size the step on) or the new profile's curvature spikes (maximum curvature in the worn zone above
+  wear to size the step on), the flange metrics cannot be measured on the new profile, or the new profile's curvature spikes (maximum curvature in the worn zone above
   ``stability.max_curvature_per_mm``, or a curvature growth in one step above ``curvature_jump_per_mm``:
   see :func:`curvature_growth`);
 - ``limit-reached``: a maintenance limit is reached (Sd <= Sd_min, Sh >= Sh_max, qR <= qR_min,
@@ -126,6 +126,8 @@ def decide_status(
     si = config["si"]
     if not metrics.get("valid", True):
         return "unstable", str(metrics.get("reason") or "the update was refused"), []
+    if metrics.get("flange_metrics_error"):
+        return "unstable", f"the flange metrics cannot be measured: {metrics['flange_metrics_error']}", []
     kmax = metrics.get("max_curvature_per_m")
     if kmax is not None and kmax > si["max_curvature"]:
         return (
