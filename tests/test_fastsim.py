@@ -19,6 +19,7 @@ from wearlib.contact.fastsim import (
     bound_code,
     fastsim,
     fastsim_batch,
+    fastsim_batch_cells_nb,
     fastsim_patch_nb,
     flexibility_code,
 )
@@ -352,6 +353,25 @@ def test_batch_matches_single_patches_and_handles_unloaded():
     # scalars broadcast
     out = fastsim_batch(a, b, 1e-3, 0.0, 0.0, N, 0.3, 20.0, G=G, nu=NU)
     assert out["Fx"].shape == (m,)
+
+
+def test_batch_cells_kernel_matches_single_patches():
+    m, ny, nx = 6, 7, 9
+    rng = np.random.default_rng(5)
+    a = rng.uniform(3e-3, 9e-3, m)
+    b = rng.uniform(3e-3, 9e-3, m)
+    xi, eta, phi = rng.normal(0, 1e-3, m), rng.normal(0, 1e-3, m), rng.normal(0, 1.0, m)
+    N, mu, V = rng.uniform(1e4, 1e5, m), np.full(m, 0.3), np.full(m, 20.0)
+    f = [np.empty(m) for _ in range(4)]
+    cells = [np.empty((m, ny, nx)) for _ in range(6)] + [np.empty((m, ny, nx), dtype=np.uint8)]
+    fastsim_batch_cells_nb(a, b, xi, eta, phi, N, mu, V, G, NU, nx, ny, FLEX_SQUARED, BOUND_PARABOLIC, *f, *cells)
+    for k in range(m):
+        r = fastsim(a[k], b[k], xi[k], eta[k], phi[k], N[k], mu[k], G, NU, nx=nx, ny=ny, flexibility="squared",
+                    V=V[k], return_cells=True)
+        assert (f[0][k], f[1][k], f[2][k], f[3][k]) == (r.Fx, r.Fy, r.Mz, r.adhesion_fraction)
+        for arr, ref in zip(cells, (r.cells.pz, r.cells.px, r.cells.py, r.cells.wx, r.cells.wy, r.cells.w,
+                                    r.cells.slip)):
+            assert np.array_equal(arr[k], ref)
 
 
 def test_codes_and_bad_input():

@@ -8,6 +8,8 @@ import numpy as np
 import pytest
 import scipy.integrate as si
 import scipy.special as sp
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from wearlib.contact.hertz import (
     PIOTROWSKI_KIK_SCALE,
@@ -201,3 +203,21 @@ def test_equivalent_ellipse_rejects_bad_input():
         equivalent_ellipse(y, y, 0.0, 0.1)
     with pytest.raises(ValueError, match="equal length"):
         equivalent_ellipse(y, y[:-1], 1.0, 0.1)
+
+
+@settings(max_examples=80, deadline=None)
+@given(A=st.floats(1e-2, 1e3), ratio=st.floats(1e-4, 1e4), N=st.floats(1.0, 3e5))
+def test_properties_over_wide_curvature_ratios(A, ratio, N):
+    B = A * ratio
+    a, b, p0 = hertz_nb(A, B, N, ESTAR)
+    assert all(math.isfinite(v) and v > 0 for v in (a, b, p0))
+    small, large = min(A, B), max(A, B)
+    k = min(a, b) / max(a, b)
+    m = 1.0 - k * k
+    K, Ee = sp.ellipk(m), sp.ellipe(m)
+    if k < 1.0 - 1e-6:
+        assert (K - Ee) / (Ee / k**2 - K) == pytest.approx(small / large, rel=1e-7)
+    assert (a <= b) == (A >= B) or a == pytest.approx(b, rel=1e-9)
+    K_h = hertz_stiffness_nb(A, B, ESTAR)
+    d = hertz_approach(A, B, N, E, NU)
+    assert K_h * d**1.5 == pytest.approx(N, rel=1e-10)

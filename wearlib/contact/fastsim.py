@@ -99,6 +99,7 @@ __all__ = [
     "equivalent_flexibility_nb",
     "fastsim_patch_nb",
     "fastsim_batch_nb",
+    "fastsim_batch_cells_nb",
     "fastsim",
     "fastsim_batch",
     "FastsimResult",
@@ -396,6 +397,25 @@ def fastsim_batch_nb(a, b, xi, eta, phi, N, mu, V, G, nu, nx, ny, flex_code, bnd
         st = np.empty((10, ny))
         fx, fy, mz, ad = _patch_forces(a[k], b[k], xi[k], eta[k], phi[k], N[k], mu[k], G, c11, c22, c23,
                                        nx, ny, bnd_code, st)
+        Fx[k] = fx
+        Fy[k] = fy
+        Mz[k] = mz
+        adhesion[k] = ad
+
+
+@njit(cache=True, parallel=True)
+def fastsim_batch_cells_nb(a, b, xi, eta, phi, N, mu, V, G, nu, nx, ny, flex_code, bnd_code,
+                           Fx, Fy, Mz, adhesion, pz, px, py, wx, wy, w, slip):
+    """FASTSIM over 1-D arrays of patches with the cell fields: outputs (M,) and (M, ny, nx) preallocated
+    by the caller (``slip`` uint8), parallel over patches, no Python object per patch. For long series, call
+    it on chunks of patches and reuse the arrays."""
+    m = a.size
+    for k in prange(m):
+        g = a[k] / b[k] if (a[k] > 0.0 and b[k] > 0.0) else 1.0
+        c11, c22, c23, _ = kalker_coefficients_nb(g, nu)
+        fx, fy, mz, ad = _patch(a[k], b[k], xi[k], eta[k], phi[k], N[k], mu[k], G, c11, c22, c23, V[k],
+                                nx, ny, flex_code, bnd_code, True, pz[k], px[k], py[k], wx[k], wy[k], w[k],
+                                slip[k])
         Fx[k] = fx
         Fy[k] = fy
         Mz[k] = mz
