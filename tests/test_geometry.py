@@ -211,6 +211,19 @@ def test_curvatures_and_hertz_relative_curvatures(coarse_table):
     assert row["kx_wheel"] == pytest.approx(math.cos(row["delta"] - row["roll"]) / row["r"], rel=1e-7)
     assert row["A"] == pytest.approx(0.5 * (row["kx_wheel"] + row["kx_rail"]))
     assert row["B"] == pytest.approx(0.5 * (row["ky_wheel"] + row["ky_rail"]))
+    assert not coarse_table["conformal"].any() and (coarse_table["B"] > 0).all()
+
+
+def test_conformal_patches_get_a_positive_b_and_a_flag():
+    # a hollow tread of lateral radius 301 mm on the 300 mm crown: B = (1/0.300 - 1/0.301) / 2, below 0.01 A
+    rail, y_gauge = _crowned_rail(0.300)
+    crown_on_wheel = (1.435 / 2 - y_gauge) - (1.360 / 2 + 0.070)
+    wheel = _synthetic_wheel(lambda y: (y - crown_on_wheel) ** 2 / (2 * 0.301))
+    t = geo.contact_table(wheel, rail, inclination=0.0, shifts=[0.0])
+    row = _touching(t, 0.0, "left")
+    assert row["y_wheel"] == pytest.approx(crown_on_wheel, abs=0.05 * MM)
+    assert row["ky_wheel"] + row["ky_rail"] == pytest.approx(1 / 0.300 - 1 / 0.301, rel=0.02)
+    assert row["conformal"] and row["B"] == pytest.approx(geo.B_FLOOR_RATIO * row["A"])
 
 
 # ------------------------------------------------------------------------------------------ synthetic pairs

@@ -102,14 +102,6 @@ def to_rail_nb(pp, pq, prm):
 
 
 @njit(cache=True)
-def from_rail_nb(yr, zr, prm):
-    """Rail profile coordinates (yr, zr) -> side-frame point (p, q): incline (field side up), lift, place."""
-    ct = prm[P_COS_TH]
-    st = prm[P_SIN_TH]
-    return prm[P_BR] + yr * ct + zr * st, yr * st - zr * ct - prm[P_QTOP]
-
-
-@njit(cache=True)
 def gap_along_nb(pp, pq, dp, dq, prm, rv, rd, t0=0.0):
     """Gap t of side-frame point (pp, pq) along unit direction (dp, dq) to the rail, and the rail point yr.
 

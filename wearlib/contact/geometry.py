@@ -91,7 +91,7 @@ class ContactGeometryError(ValueError):
 
 TABLE_COLUMNS: tuple[str, ...] = (
     "shift", "side", "patch", "y_wheel", "z_wheel", "y_rail", "z_rail", "y_contact", "z_contact", "delta", "r",
-    "roll", "dz", "kx_wheel", "ky_wheel", "kx_rail", "ky_rail", "A", "B", "gap",
+    "roll", "dz", "kx_wheel", "ky_wheel", "kx_rail", "ky_rail", "A", "B", "gap", "conformal",
 )
 ARRAY_FIELDS: tuple[str, ...] = (
     "y_wheel", "z_wheel", "y_rail", "z_rail", "y_contact", "z_contact", "delta", "r", "kx_wheel", "ky_wheel",
@@ -99,6 +99,7 @@ ARRAY_FIELDS: tuple[str, ...] = (
 )
 DEFAULT_SHIFTS = np.round(np.arange(-300, 301) * 0.05e-3, 12)  # -15 ... +15 mm by 0.05 mm (601 shifts)
 MAX_KERNEL_PATCHES = 8
+B_FLOOR_RATIO = 0.01  # Hertz needs B > 0: B is floored at 0.01 A (b/a about 20) where the profiles are conformal
 SCAN_STRIDE = 4  # the gaps are scanned every 4th grid node (0.4 mm); minima are refined between scan points
 ROLL_SCAN_STRIDE = 4
 
@@ -351,7 +352,8 @@ def contact_table(wheel: Any, rail: Any, *, gauge: float = 1.435, flange_back_di
     wheel_radius, m), ``kx_wheel`` = cos(delta_w) / r (normal-section curvature in the rolling direction, with
     delta_w the profile slope angle in the wheel's own frame), ``ky_wheel``, ``kx_rail`` (0), ``ky_rail``
     (profile curvatures, convex > 0, 1/m), ``A``, ``B`` (Hertz relative curvatures, (kx_w + kx_r) / 2 and
-    (ky_w + ky_r) / 2, 1/m) and ``gap`` (m, the patch's normal clearance in the rigid pose, 0 for the touching
+    (ky_w + ky_r) / 2, 1/m; B floored at 0.01 A where the profiles are locally conformal, flagged by the bool
+    column ``conformal``) and ``gap`` (m, the patch's normal clearance in the rigid pose, 0 for the touching
     patch). Shifts at which no rigid contact exists (none expected on sane profiles) have no rows; the
     parameters are in ``table.attrs``.
     """
@@ -375,6 +377,10 @@ def _to_frame(shifts: np.ndarray, out: np.ndarray, counts: np.ndarray, roll: np.
     sign = np.where(k_side == 0, 1.0, -1.0)
     kxw, kyw = rows[:, _k.C_KXW], rows[:, _k.C_KYW]
     kxr, kyr = rows[:, _k.C_KXR], rows[:, _k.C_KYR]
+    # Hertz: A + B = half the sum of the principal curvatures (reference/geometry.md); zero yaw: x, y principal
+    a_rel = 0.5 * (kxw + kxr)
+    b_rel = 0.5 * (kyw + kyr)
+    conformal = b_rel < B_FLOOR_RATIO * a_rel
     data = {
         "shift": shifts[k_shift],
         "side": pd.array(np.array(SIDES)[k_side], dtype="str"),
@@ -393,9 +399,10 @@ def _to_frame(shifts: np.ndarray, out: np.ndarray, counts: np.ndarray, roll: np.
         "ky_wheel": kyw,
         "kx_rail": kxr,
         "ky_rail": kyr,
-        "A": 0.5 * (kxw + kxr),  # Hertz: A + B = half the sum of the principal curvatures (reference/geometry.md)
-        "B": 0.5 * (kyw + kyr),
+        "A": a_rel,
+        "B": np.where(conformal, B_FLOOR_RATIO * a_rel, b_rel),
         "gap": rows[:, _k.C_GAP],
+        "conformal": conformal,
     }
     table = pd.DataFrame(data, columns=list(TABLE_COLUMNS))
     missing = int(np.sum(np.any(counts == 0, axis=1)))
