@@ -124,3 +124,17 @@ def test_write_summary_files(tmp_path):
     assert sd["distance_m"] == pytest.approx(1050e3, rel=1e-3)
     assert res["timings"].iloc[0]["rule"] == "update"
     assert sorted(p.name for p in out.iterdir()) == sorted(names.values())  # no temporary files left
+
+
+def test_conicity_of_new_profiles_starts_from_the_initial_value():
+    series = _series(conicity=(0.15, 0.2, 0.25, 0.3))
+    for m in series:  # tables of the new profiles: conicity at the end of each step
+        m["contact_table_profile"] = "new"
+        m["conicity_distance_m"] = m["cumulative_distance_m"]
+    series[0]["conicity_3mm_current"] = 0.1  # the initial profile, at 0 km
+    d = distance_to_limit(metrics_table({"g": series})).set_index("quantity")
+    assert d.loc["conicity", "n_points"] == 3  # fitted on the last 3 of 5 points (0, 100, ..., 400 km)
+    assert d.loc["conicity", "distance_m"] == pytest.approx(600e3, rel=1e-9)
+    series[0]["conicity_3mm_current"] = 0.5  # above the limit at the start: observed at 0 km
+    d = distance_to_limit(metrics_table({"g": series})).set_index("quantity")
+    assert d.loc["conicity", "method"] == "observed" and d.loc["conicity", "distance_m"] == 0.0

@@ -152,3 +152,24 @@ def test_no_wear_cannot_size_a_max_depth_step(wheel):
     _, m = update_iteration(wheel, GRID, zero, MISSION, iteration=0, max_iterations=3,
                             config={"step_control": "distance"})
     assert m["status"] == "continue" and m["max_depth_m"] == 0.0 and m["step_distance_m"] == pytest.approx(1e6)
+
+
+def test_conicity_of_the_new_profile_on_request(wheel):
+    from wearlib.contact.geometry import contact_table, equivalent_conicity
+    from wearlib.profiles import uic60
+
+    rail = uic60()
+    shifts = np.round(np.arange(-0.005, 0.00501, 0.0005), 7)
+
+    def table_of(p):
+        return contact_table(p, rail, shifts=shifts)
+
+    current = table_of(wheel)
+    new, m = update_iteration(wheel, GRID, _wear(), MISSION, iteration=0, max_iterations=3,
+                              contact_table=current, new_contact_table=table_of)
+    assert m["contact_table_profile"] == "new"
+    assert m["conicity_3mm"] == pytest.approx(equivalent_conicity(table_of(new), amplitude=0.003), rel=1e-12)
+    assert m["conicity_3mm_current"] == pytest.approx(equivalent_conicity(current, amplitude=0.003), rel=1e-12)
+    assert m["conicity_distance_m"] == m["cumulative_distance_m"]
+    # the tread hollowed by 0.1 mm at the taping line changes the conicity
+    assert m["conicity_3mm"] != pytest.approx(m["conicity_3mm_current"], rel=1e-3)

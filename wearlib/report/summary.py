@@ -51,6 +51,7 @@ __all__ = [
 METRIC_COLUMNS = (
     "status", "start_distance_m", "step_distance_m", "cumulative_distance_m", "scale", "max_depth_m",
     "max_depth_y_m", "worn_area_m2", "Sd_m", "Sh_m", "qR_m", "conicity_3mm", "conicity_distance_m",
+    "contact_table_profile", "conicity_3mm_current",
     "max_curvature_per_m", "curvature_growth_per_m", "rms_change_m", "contact_point_jumps", "wear_peak_to_mean",
     "limits_reached", "reason",
 )
@@ -100,7 +101,7 @@ def metrics_table(metrics_by_strategy: Mapping[str, Sequence[Mapping[str, Any]]]
             rows.append(row)
     table = pd.DataFrame(rows, columns=["strategy", "iteration", *METRIC_COLUMNS])
     for col in METRIC_COLUMNS:
-        if col not in ("status", "limits_reached", "reason"):
+        if col not in ("status", "limits_reached", "reason", "contact_table_profile"):
             table[col] = pd.to_numeric(table[col], errors="coerce").astype(float)
     return table.sort_values(["strategy", "iteration"], kind="stable").reset_index(drop=True)
 
@@ -109,11 +110,17 @@ def _series(rows: pd.DataFrame, quantity: str, initial: Mapping[str, Any] | None
     """(distance, value) of a limited quantity over the real steps of one strategy's rows."""
     key = LIMITED[quantity][0]
     real = rows[rows["status"].isin(_REAL_STEPS)]
-    if quantity == "conicity":  # the conicity describes the profile a simulation ran with
+    if quantity == "conicity":  # the conicity describes the profile its contact table was built for
         dist = real["conicity_distance_m"].to_numpy(dtype=float)
+        val = real[key].to_numpy(dtype=float)
+        first = rows.iloc[:1]
+        if len(first) and first["contact_table_profile"].iloc[0] == "new" and pd.notna(
+                first["conicity_3mm_current"].iloc[0]):  # the initial profile's value, at the start
+            dist = np.concatenate((first["start_distance_m"].to_numpy(dtype=float), dist))
+            val = np.concatenate((first["conicity_3mm_current"].to_numpy(dtype=float), val))
     else:
         dist = real["cumulative_distance_m"].to_numpy(dtype=float)
-    val = real[key].to_numpy(dtype=float)
+        val = real[key].to_numpy(dtype=float)
     if initial is not None and initial.get(key) is not None and quantity != "conicity":
         dist = np.concatenate(([0.0], dist))
         val = np.concatenate(([float(initial[key])], val))
@@ -252,21 +259,19 @@ def metrics_figure(table: pd.DataFrame, update_config: Mapping[str, Any] | None 
         axes = fig.subplots(2, 3).ravel()
         for ax, (name, key, factor, label, limit) in zip(axes, panels):
             for s in strategies:
-                rows = table[(table["strategy"] == s) & table["status"].isin(_REAL_STEPS)]
+                every = table[table["strategy"] == s]
+                rows = every[every["status"].isin(_REAL_STEPS)]
                 if name == "rate":
                     step = rows["step_distance_m"].to_numpy(dtype=float)
                     with np.errstate(divide="ignore", invalid="ignore"):
                         y = np.where(step > 0, rows["max_depth_m"].to_numpy(dtype=float) / step, np.nan) * MM * 1e6
                     x = rows["cumulative_distance_m"].to_numpy(dtype=float)
-                elif name == "conicity":
-                    x = rows["conicity_distance_m"].to_numpy(dtype=float)
-                    y = rows[key].to_numpy(dtype=float)
+                elif name in LIMITED:  # the same series the distance to the limit is computed on
+                    x, y = _series(every, name, initial)
+                    y = y * factor
                 else:
                     x = rows["cumulative_distance_m"].to_numpy(dtype=float)
                     y = rows[key].to_numpy(dtype=float) * factor
-                    if initial is not None and initial.get(key) is not None and name in LIMITED:
-                        x = np.concatenate(([0.0], x))
-                        y = np.concatenate(([float(initial[key]) * factor], y))
                 ax.plot(x * KM, y, "o-", ms=3, lw=1.0, color=strategy_color(s, strategies), label=s)
             if limit is not None:
                 ax.axhline(limit, **LIMIT_STYLE, label="limit")

@@ -8,7 +8,7 @@ result: an invalid profile is reported in the metrics with status ``unstable`` a
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
@@ -110,6 +110,7 @@ def update_iteration(
     previous_metrics: Mapping[str, Any] | None = None,
     contact_table=None,
     contact_table_profile: str = "current",
+    new_contact_table: Callable[[Any], Any] | None = None,
 ) -> tuple[Any, dict[str, Any]]:
     """Update the wheel ``profile`` with one iteration's mission wear; return (new profile, metrics dict).
 
@@ -119,6 +120,10 @@ def update_iteration(
     (None for iteration 0): its cumulative distance is carried on, and if it says the cascade stopped this
     call is :func:`pass_through`. ``contact_table`` (optional) gives the equivalent conicity and contact-point
     jumps; ``contact_table_profile`` records which profile it describes ("current" or "new").
+    ``new_contact_table`` (optional): a function building the contact table of a profile with the campaign's
+    geometry settings; given, the conicity and jumps are those of the *new* profile (at the cumulative
+    distance), and the current table's values are kept as ``conicity_3mm_current`` /
+    ``contact_point_jumps_current``. A new profile the contact geometry rejects makes the step unstable.
     Invalid results are recorded (status ``unstable``), never raised; bad inputs raise ``ValueError``.
     """
     cfg = validate_update_config(config)
@@ -173,6 +178,9 @@ def update_iteration(
         worn_area(s_grid[in_zone], smoothed[in_zone]) / zone_area - 1.0 if zone_area > 0 else 0.0)
     metrics["mission_area_outside_zone_m2"] = max(area_raw - zone_area, 0.0)
     metrics.update(conicity_metrics(contact_table))
+    metrics["conicity_3mm_current"] = metrics["conicity_3mm"] if contact_table_profile == "current" else None
+    metrics["contact_point_jumps_current"] = (
+        metrics["contact_point_jumps"] if contact_table_profile == "current" else None)
 
     try:
         step = step_scale(float(sized_on.max()), float(mission_distance), cfg, cumulative_before)
@@ -204,6 +212,14 @@ def update_iteration(
         metrics.update({"unstable_at_y_m": upd.where, "attempted_step_distance_m": step.step_distance,
                         "step_distance_m": 0.0, "cumulative_distance_m": cumulative_before})
         return _finish(profile, profile, metrics, si, iteration, max_iterations, cfg)
+    if new_contact_table is not None:
+        try:
+            table_new = new_contact_table(upd.profile)
+        except ValueError as exc:  # ContactGeometryError / ProfileError on the worn profile
+            metrics.update(valid=False, reason=f"the contact geometry of the new profile failed: {exc}")
+            return _finish(upd.profile, profile, metrics, si, iteration, max_iterations, cfg)
+        metrics.update(conicity_metrics(table_new))
+        metrics.update(contact_table_profile="new", conicity_distance_m=step.cumulative_distance)
     return _finish(upd.profile, profile, metrics, si, iteration, max_iterations, cfg)
 
 
