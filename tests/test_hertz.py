@@ -47,12 +47,12 @@ def test_sphere_on_plane_closed_form():
     R, N = 0.46, 50e3
     A = B = 1.0 / (2.0 * R)
     r = hertz(A, B, N, E, NU)
-    a_ref = (3.0 * N * R / (4.0 * ESTAR)) ** (1.0 / 3.0)  # Johnson 1985 eq. 4.22
+    a_ref = (3.0 * N * R / (4.0 * ESTAR)) ** (1.0 / 3.0)  # Johnson 1985 section 4.2
     assert r.a == pytest.approx(a_ref, rel=1e-12)
     assert r.b == pytest.approx(a_ref, rel=1e-12)
     assert r.p0 == pytest.approx(3.0 * N / (2.0 * math.pi * a_ref**2), rel=1e-12)
     d = hertz_approach(A, B, N, E, NU)
-    assert d == pytest.approx(a_ref**2 / R, rel=1e-12)  # Johnson eq. 4.23
+    assert d == pytest.approx(a_ref**2 / R, rel=1e-12)  # Johnson 1985 section 4.2
     assert r.stiffness == pytest.approx(4.0 / 3.0 * ESTAR * math.sqrt(R), rel=1e-12)  # N = 4/3 E* R^.5 d^1.5
 
 

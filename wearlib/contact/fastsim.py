@@ -18,22 +18,22 @@ Grid (docs/interfaces.md)
 -------------------------
 ny strips along x, strip j (j = 0 at y = -b) centred at y_j = -b + (j + 1/2) dy, dy = 2 b / ny, half-length
 a_j = a sqrt(1 - (y_j/b)^2), nx cells of dx_j = 2 a_j / nx; cell i = 0 is at the leading edge x = +a_j and
-the particles travel towards -a_j. Tractions are computed at the cell boundaries (nodes x_k = a_j - k dx_j,
-p = 0 at the leading edge); a cell's traction is the mean of its two nodes, its pressure and rigid slip are
-taken at its centre. Traction bound g = mu * pz with the parabolic pressure of FASTSIM
-pz = 2N/(pi a b) (1 - x^2/a^2 - y^2/b^2) (``bound="parabolic"``, Kalker 1982) or the Hertz pressure
-pz = 3N/(2 pi a b) sqrt(1 - x^2/a^2 - y^2/b^2) (``bound="elliptic"``, the option CONTACT recommends); the cell
-field ``pz`` is the pressure of the chosen bound.
+the particles travel towards -a_j. Tractions and pressure are computed at the cell centres x_c; the march
+starts at the leading edge (p = 0) with a half step dx/2 to the first centre, then full steps dx. Traction
+bound g = mu * pz with the parabolic pressure of FASTSIM pz ~ (1 - x^2/a^2 - y^2/b^2) (``bound="parabolic"``,
+Kalker 1982; peak 2N/(pi a b)) or the Hertz pressure pz ~ sqrt(1 - x^2/a^2 - y^2/b^2) (``bound="elliptic"``,
+the option CONTACT recommends; peak 3N/(2 pi a b)), the peak normalised so that the grid sum of pz dA is
+exactly N; the cell field ``pz`` is the pressure of the chosen bound.
 
 Traction (all strategies)
 -------------------------
-Kalker's FASTSIM with the three flexibilities L1, L2, L3 (reference/geometry.md): the elastic displacement is
-u = L p per creepage part. Marching one step dx from node k-1 to node k (cell centre x_c):
+Kalker's FASTSIM with the three flexibilities L1, L2, L3 (reference/geometry.md). One step Delta from the
+previous point x_prev to the centre x_c, x_m = (x_prev + x_c)/2 (the rigid slip is linear in x, so taking it
+at x_m makes the adhesion increment exact):
 
-    p_H = p_{k-1} - dx * (xi / L1 - phi y / L3,  eta / L2 + phi x_c / L3)     (adhesion trial; exact for the
-                                                                                 linear slip over the step)
-    p_k = p_H                      if |p_H| <= g(x_k)     (adhesion)
-    p_k = g(x_k) p_H / |p_H|       otherwise              (slip: lambda = g / |p_H| < 1)
+    p_H = p_prev - Delta * (xi / L1 - phi y / L3,  eta / L2 + phi x_m / L3)      (adhesion trial)
+    p   = p_H                      if |p_H| <= g(x_c)     (adhesion)
+    p   = g(x_c) p_H / |p_H|       otherwise              (slip: lambda = g / |p_H| < 1)
 
 This is the non-dimensional algorithm of the seed paper, eqs. (5)-(6), written in dimensional form (n_x, n_y,
 f_x, f_y scale xi/L1, eta/L2, phi/L3); the traction, hence Fx, Fy, Mz and the slip area, is the same for every
@@ -42,28 +42,28 @@ slip-speed strategy. The strategies differ only in the slip velocity.
 Dimensional slip velocity (derivation in docs/slip_velocity.md)
 ----------------------------------------------------------------
 The slip of a particle is w = V (s - du/dx) (steady rolling; u = elastic displacement difference). Over one
-step this is w = (V / dx) (u_k - u_H), u_H = u_{k-1} - dx s(x_c), the displacement an adhering particle would
-have: zero in adhesion, opposite to the traction in slip.
+step this is w = (V / Delta) (u - u_H), u_H = u_prev - Delta s(x_m), the displacement an adhering particle
+would have: zero in adhesion.
 
 - ``three`` (paper section 2, "independent scaling factors for nx', ny', x', y', fx', fy'"): each traction part
   keeps its own flexibility, u_x = L1 p_x^xi + L3 p_x^phi, u_y = L2 p_y^eta + L3 p_y^phi. The traction bound
-  scales all parts of a node by the same lambda, so u_k = lambda u_H and
-      w = -V (1 - lambda) u_H / dx,   u_H = u_{k-1} - dx (xi - phi y, eta + phi x_c).
-  u is marched alongside p (no extra storage): the x part of u is weighted by L1 for what came from xi and by
-  L3 for what came from spin; likewise y with L2 and L3.
+  scales all parts of a cell by the same lambda, so u = lambda u_H and
+      w = -V (1 - lambda) u_H / Delta,   u_H = u_prev - Delta (xi - phi y, eta + phi x_m).
+  u is marched alongside p (two numbers per strip): the x part of u is weighted by L1 for what came from xi
+  and by L3 for what came from spin; likewise y with L2 and L3.
 - ``original``, ``linear``, ``squared``: one equivalent flexibility L_eq from the paper's eq. (8) (Kalker),
   (9) (linear weights) or (10) (squared weights; Vollebregt and Voltr), and the magnitude from eq. (7):
   |w| = V L_eq |w'| mu p0 / a with the non-dimensional slip w' of eq. (6); in dimensional form
-      w = -V L_eq (1 - lambda) p_H / dx          (direction: opposite to the traction, as in FASTSIM).
+      w = -V L_eq (1 - lambda) p_H / Delta       (direction: opposite to the traction, as in FASTSIM).
   For a single creepage (pure xi, eta or phi) every L_eq equals L1, L2 or L3 and all four strategies give the
-  same w. For mixed creepage L_org >= L_lin and L_org >= L_sqr (Cauchy-Schwarz), so ``original`` gives the
-  largest slip speeds (the paper's finding).
+  same w. For mixed creepage L_org >= L_lin and L_org >= L_sqr (eq. 8's weights sum to |s|_1/|s|_2 >= 1),
+  so ``original`` gives the largest slip speeds (the paper's finding).
 In full slip lambda -> 0: with ``three`` w -> V s (the rigid slip) for any creepage; with one flexibility
 w -> V L_eq |(xi/L1 - phi y/L3, eta/L2 + phi x/L3)|, equal to V |s| only for a single creepage.
 
 Where the slip velocity lives: it is the mean slip over the step from the previous cell centre (the leading
 edge for the first cell) to this cell's centre, i.e. at ``x_slip`` = x_c + dx/2 (x_c + dx/4 for i = 0);
-``FastsimCells.x_slip`` gives it. The pressure peak is normalised so that the grid sum of pz dA is N exactly.
+``FastsimCells.x_slip`` gives it.
 
 Known properties of Kalker's FASTSIM kept here (docs/slip_velocity.md): with three flexibilities the traction
 in full slip points along the scaled creepage (xi/L1, eta/L2), not along (xi, eta) (CONTACT blends towards
@@ -72,7 +72,8 @@ at first order where the slip direction turns (spin): 0.3 % from 40 x 40 to 80 x
 spin case, 0.7-0.8 % for a spin-dominated case.
 
 Kernel for other numba code: ``fastsim_patch_nb`` (preallocated (ny, nx) cell arrays); batched patches:
-``fastsim_batch`` (numba, ``parallel=True``, prange over patches).
+``fastsim_batch`` / ``fastsim_batch_nb`` (forces; numba, ``parallel=True``, prange over patches) and
+``fastsim_batch_cells_nb`` (forces and (M, ny, nx) cell fields into caller-owned arrays).
 """
 
 from __future__ import annotations

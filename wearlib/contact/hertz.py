@@ -13,7 +13,8 @@ Formulas (Johnson 1985, section 3.5 "elliptical contact", and reference/geometry
   the major axis lies along the direction of the smaller curvature;
 - p0 = 3 N / (2 pi a b);
 - approach (total normal interference of the two bodies' far points) d = p0 * minor * K(e) / E*
-  (Johnson 1985 eq. 3.63; check: circle d = pi a p0 / (2 E*) = a^2 / R);
+  (Johnson 1985 section 3.5; check: circle d = pi a p0 / (2 E*) = a^2 / R; tests/test_hertz.py checks it
+  against a Boussinesq quadrature of the Hertz pressure);
 - stiffness K_H such that N = K_H d^1.5.
 
 The numba kernels compute K and E with the arithmetic-geometric mean (Abramowitz & Stegun 17.6.1-17.6.4), so
@@ -183,13 +184,13 @@ def hertz_nb(A: float, B: float, N: float, Estar: float) -> tuple[float, float, 
         a, b = major, minor
     else:
         a, b = minor, major
-    p0 = 3.0 * N / (2.0 * math.pi * a * b)  # Hertz peak pressure (Johnson 1985 eq. 3.61)
+    p0 = 3.0 * N / (2.0 * math.pi * a * b)  # Hertz peak pressure (Johnson 1985 section 3.5)
     return a, b, p0
 
 
 @njit(cache=True)
 def hertz_approach_nb(A: float, B: float, N: float, Estar: float) -> float:
-    """Hertz approach d (m) for the normal force N: d = p0 * minor * K(e) / E* (Johnson 1985 eq. 3.63)."""
+    """Hertz approach d (m) for the normal force N: d = p0 * minor * K(e) / E* (Johnson 1985 section 3.5)."""
     if not (A > 0.0 and B > 0.0 and Estar > 0.0):
         return math.nan
     if N <= 0.0:
