@@ -93,3 +93,24 @@ def test_zero_cutoff_is_identity_and_bad_inputs_are_named():
 def test_trapezoid_weights_sum_to_span():
     s = np.array([0.0, 0.1, 0.35, 0.4])
     assert trapezoid_weights(s).sum() == pytest.approx(0.4)
+
+
+def test_smoothing_acts_along_the_arc_length_of_the_profile():
+    """On a 70 deg face a kernel of width sigma along the surface spans sigma cos(70 deg) laterally."""
+    from types import SimpleNamespace
+
+    from wearlib.update.cascade import grid_arc_length
+
+    slope = np.tan(np.radians(70.0))
+    y = np.linspace(-0.02, 0.02, 4001)
+    face = SimpleNamespace(y=y, z=-slope * y)
+    s = grid_arc_length(face, y)
+    np.testing.assert_allclose(np.diff(s), np.diff(y) / np.cos(np.radians(70.0)), rtol=1e-9)
+    d = np.zeros_like(y)
+    d[2000] = 1e-5  # one-node spike
+    out = smooth_distribution(s, d, CUTOFF)
+    above = y[out > 0.5 * out.max()]
+    fwhm_lateral = above[-1] - above[0]
+    expected = 2 * math.sqrt(2 * math.log(2)) * gaussian_sigma(CUTOFF) * np.cos(np.radians(70.0))
+    assert fwhm_lateral == pytest.approx(expected, rel=0.03)
+    assert worn_area(s, out) == pytest.approx(worn_area(s, d), rel=1e-12)
