@@ -372,7 +372,11 @@ def equivalent_ellipse(y, gap, A: float, d: float, *, penetration_scale: float =
     region of an elastic pair is larger than its contact area (a sphere: twice the Hertz area at the same
     approach). Default 0.55 (Piotrowski & Kik 2008, VSD 46, the value they recommend); 0.5 reproduces the Hertz
     circle exactly; 1.0 gives the raw interpenetration region. For an elongated Hertzian pair the
-    interpenetration ellipse has axis ratio sqrt(B/A), not Hertz's ratio (tests/test_hertz.py quantifies it).
+    interpenetration ellipse has axis ratio sqrt(B/A), not Hertz's ratio. Quantified for the geometry.md
+    reference case (A = 0.8, B = 0.2814 1/m, N = 106.7 kN; Hertz a/b = 0.500): the region at the Hertz
+    approach has 2.03 x the Hertz area with scale 1.0, 1.116 x with 0.55 and 1.015 x with 0.5, always with
+    a/b = sqrt(B/A) = 0.593 (tests/test_hertz.py). Keeping area and extent ratio is the Kik-Piotrowski
+    equivalent ellipse (also CONTACT's ``equiv_ellipse``).
     """
     y_arr = np.ascontiguousarray(y, dtype=float)
     g_arr = np.ascontiguousarray(gap, dtype=float)
