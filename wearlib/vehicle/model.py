@@ -1,0 +1,688 @@
+"""Equations of motion of the two-bogie vehicle in the moving track frame (numba), and their inputs.
+
+Degrees of freedom (docs/vehicle_model.md has the derivation and the sign conventions):
+
+* wheelset i = 0..3 (0 = leading): lateral y, yaw psi (relative to the local track tangent), spin
+  perturbation omega (the wheelset spins at V / r0 + omega); its vertical position and roll follow the rigid
+  contact geometry (contact table, interpolated in the lateral shift u = y);
+* bogie frame j = 0, 1: lateral y, yaw psi, roll phi (relative to the local track plane);
+* carbody (with both bolsters lumped in): lateral y, yaw psi, roll phi.
+
+The positions q (17) are ordered ws0 (y, psi), ..., ws3 (y, psi), bogie0 (y, psi, phi), bogie1 (...), carbody
+(y, psi, phi); the state is x = [q (17), dq/dt (17), omega (4), s (1)], s the carbody centre's position.
+
+Suspension: linear spring-damper elements between two bodies, each with a deflection d = J q + d0(s), d0 the
+curve and cant terms (the track centreline's offset and heading change between the two bodies' positions
+along the curve, and the track twist), generalised force -J^T (k d + c dd/dt); secondary lateral bump stops
+act on the secondary lateral deflection. Inertial loads in the rotating, canted track frame: lateral
+-m (V^2 kappa cos(phi_t) + g sin(phi_t)); yaw -I_z d(V kappa)/dt.
+
+Contact (every evaluation): per wheel, the track-normal load Q from the wheelset's vertical and roll
+equilibrium (load transfer by the suspension roll moment and by the lateral contact force acting at rail
+level), shared between the patches of that wheel through a common normal approach e and each patch's Hertz
+stiffness, N_p = K_p (e - gap_p)^1.5; semi-axes from Hertz; creepages from the wheelset kinematics including
+the curve terms; creep forces from the FASTSIM table (wearlib.contact.creep).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from wearlib.contact.creep import creep_forces_nb
+from wearlib.vehicle.parameters import Vehicle
+
+GRAVITY = 9.81
+N_Q = 17
+N_STATE = 2 * N_Q + 4 + 1
+I_S = N_STATE - 1  # index of s in the state
+I_OMEGA = 2 * N_Q  # first spin perturbation
+# body table: index -> (first dof, longitudinal position); used for inertial loads
+BODY_WS = (0, 1, 2, 3)
+BODY_BOGIE = (4, 5)
+BODY_CAR = 6
+
+# element kinds for the curve terms
+K_LAT, K_YAW, K_ROLL = 0, 1, 2
+
+# contact field indices in the prepared contact array
+F_YW, F_YR, F_YC, F_ZC, F_DELTA, F_R, F_A, F_B, F_GAP = range(9)
+N_FIELDS = 9
+GAP_ABSENT = 1.0e-4  # gap given to a patch at the table end where it is not listed (>= the penetration threshold)
+
+# diagnostics per patch
+D_N, D_A, D_B, D_P0, D_XI, D_ETA, D_PHI, D_FX, D_FY, D_MZ, D_YW, D_YR, D_DELTA, D_R, D_ACTIVE = range(15)
+N_DIAG = 15
+# diagnostics per wheel (wheelset, side)
+W_Q, W_Y, N_WDIAG = 0, 1, 2
+
+# status codes
+ST_OK, ST_NO_CONTACT, ST_OFF_TABLE, ST_NONFINITE, ST_NADAL, ST_CLIMB = 0, 1, 2, 3, 4, 5
+
+
+@dataclass
+class ModelArrays:
+    """Everything the numba right-hand side needs, as arrays (built once per simulation)."""
+
+    par: np.ndarray  # scalar parameters (see P_* below)
+    minv: np.ndarray  # (17,) inverse generalised masses
+    J: np.ndarray  # (ne, 17) element Jacobians
+    ke: np.ndarray  # (ne,)
+    ce: np.ndarray  # (ne,)
+    einfo: np.ndarray  # (ne, 5): kind, parent body, child body, coefficient, wheelset (primary roll) or -1
+    bump_elems: np.ndarray  # (2,) int: element index of each bogie's secondary lateral deflection
+    bump_d: np.ndarray  # bump-stop deflection beyond clearance (m)
+    bump_f: np.ndarray  # bump-stop force (N)
+    body_x: np.ndarray  # (7,) longitudinal positions of the bodies relative to the carbody centre
+    body_m: np.ndarray  # (7,) masses
+    body_iz: np.ndarray  # (7,) yaw inertias
+    body_dof: np.ndarray  # (7,) int: index of the body's lateral dof (yaw is +1)
+    ws_load: np.ndarray  # (4,) mass carried by each wheelset's contacts (kg)
+
+
+# scalar parameter indices
+(P_R0, P_MU, P_G, P_NU, P_ESTAR, P_IWY, P_SPIN_OFFSET, P_FLANGE_YW, P_NADAL, P_NADAL_TIME_M, P_S0,
+ P_NPAR) = range(12)
+
+
+def build_model(vehicle: Vehicle, *, nadal_limit: float, flange_climb_y: float, nadal_distance: float = 2.0,
+                rail_distance: float = 1.5) -> ModelArrays:
+    """Assemble masses, suspension elements and parameters of ``vehicle`` for the numba right-hand side."""
+    v = vehicle
+    X = 0.5 * v.bogie_pivot_distance
+    a = 0.5 * v.bogie_wheelbase
+    ws_x = np.array([X + a, X - a, -X + a, -X - a])
+    bg_x = np.array([X, -X])
+    body_x = np.concatenate([ws_x, bg_x, [0.0]])
+    body_m = np.array([v.wheelset_mass] * 4 + [v.bogie_mass] * 2 + [v.carbody_mass])
+    body_iz = np.array([v.wheelset_yaw_inertia] * 4 + [v.bogie_yaw_inertia] * 2 + [v.carbody_yaw_inertia])
+    body_dof = np.array([0, 2, 4, 6, 8, 11, 14], dtype=np.int64)
+    mass = np.empty(N_Q)
+    for i in range(4):
+        mass[2 * i] = v.wheelset_mass
+        mass[2 * i + 1] = v.wheelset_yaw_inertia
+    for j in range(2):
+        mass[8 + 3 * j] = v.bogie_mass
+        mass[9 + 3 * j] = v.bogie_yaw_inertia
+        mass[10 + 3 * j] = v.bogie_roll_inertia
+    mass[14], mass[15], mass[16] = v.carbody_mass, v.carbody_yaw_inertia, v.carbody_roll_inertia
+
+    rows, ks, cs, info = [], [], [], []
+
+    def element(jac: dict[int, float], k: float, c: float, kind: int, parent: int, child: int, coef: float,
+                ws: int = -1) -> int:
+        """One spring-damper: deflection d = J q + coef * (curve or cant term between parent and child)."""
+        row = np.zeros(N_Q)
+        for idx, val in jac.items():
+            row[idx] += val
+        rows.append(row)
+        ks.append(k)
+        cs.append(c)
+        info.append([kind, parent, child, coef, ws])
+        return len(rows) - 1
+
+    r0 = v.wheel_radius
+    e_p = r0 - v.bogie_cg_height  # primary (axle height) relative to the bogie cg
+    e_bs = v.secondary_height - v.bogie_cg_height  # secondary relative to the bogie cg
+    e_cs = v.secondary_height - v.carbody_cg_height  # secondary relative to the carbody cg
+    bp, bs, byd = v.primary_semi_spacing, v.secondary_semi_spacing, v.yaw_damper_semi_spacing
+    for i in range(4):
+        j = 0 if i < 2 else 1
+        yb, pb, fb = 8 + 3 * j, 9 + 3 * j, 10 + 3 * j
+        dx = ws_x[i] - bg_x[j]  # wheelset relative to its bogie centre
+        # primary lateral (both boxes): d = y_w - (y_b + dx psi_b - e_p phi_b - Y_b(dx))
+        element({2 * i: 1.0, yb: -1.0, pb: -dx, fb: e_p}, 2 * v.primary_ky, 2 * v.primary_cy,
+                K_LAT, 4 + j, i, 1.0)
+        # primary yaw (longitudinal springs at +-bp): d = psi_w - (psi_b - theta_b(dx))
+        element({2 * i + 1: 1.0, pb: -1.0}, 2 * v.primary_kx * bp**2, 2 * v.primary_cx * bp**2,
+                K_YAW, 4 + j, i, 1.0)
+        # primary roll (vertical springs at +-bp): d = phi_b,abs - phi_w,abs (wheelset roll from the table)
+        element({fb: 1.0}, 2 * v.primary_kz * bp**2, 2 * v.primary_cz * bp**2,
+                K_ROLL, 4 + j, i, 1.0, ws=i)
+    bump_elems = []
+    for j in range(2):
+        yb, pb, fb = 8 + 3 * j, 9 + 3 * j, 10 + 3 * j
+        # secondary lateral: d = (y_c + X_j psi_c - e_cs phi_c - Y_c(X_j)) - (y_b - e_bs phi_b)
+        bump_elems.append(element({14: 1.0, 15: bg_x[j], 16: -e_cs, yb: -1.0, fb: e_bs},
+                                  2 * v.secondary_ky, 2 * v.secondary_cy, K_LAT, 6, 4 + j, -1.0))
+        # secondary yaw: shear of the springs at +-bs and yaw dampers at +-byd: d = psi_c - theta_c(X_j) - psi_b
+        element({15: 1.0, pb: -1.0}, 2 * v.secondary_kx * bs**2, 2 * v.yaw_damping * byd**2,
+                K_YAW, 6, 4 + j, -1.0)
+        # secondary roll: vertical springs at +-bs and the anti-roll bar
+        element({16: 1.0, fb: -1.0}, 2 * v.secondary_kz * bs**2 + v.anti_roll_stiffness,
+                2 * v.secondary_cz * bs**2, K_ROLL, 6, 4 + j, 1.0)
+    J = np.array(rows)
+    # gravity (P-delta) roll stiffness of the static loads acting at the suspension points (negative)
+    minv = 1.0 / mass
+    g = GRAVITY
+    w_car_bogie = 0.5 * v.carbody_mass * g
+    k_grav = np.zeros(N_Q)
+    k_grav[16] = e_cs * v.carbody_mass * g
+    for j in range(2):
+        k_grav[10 + 3 * j] = -e_bs * w_car_bogie + e_p * (w_car_bogie + v.bogie_mass * g)
+    estar = v.youngs_modulus / (2.0 * (1.0 - v.poisson_ratio**2))  # reference/geometry.md (Hertz E*)
+    par = np.zeros(P_NPAR)
+    par[P_R0] = r0
+    par[P_MU] = v.friction
+    par[P_G] = v.shear_modulus
+    par[P_NU] = v.poisson_ratio
+    par[P_ESTAR] = estar
+    par[P_IWY] = v.wheelset_spin_inertia
+    par[P_FLANGE_YW] = flange_climb_y
+    par[P_NADAL] = nadal_limit
+    par[P_NADAL_TIME_M] = nadal_distance
+    par[P_S0] = rail_distance
+    ws_load = np.full(4, 0.25 * v.carbody_mass + 0.5 * v.bogie_mass + v.wheelset_mass)
+    bd = np.concatenate([np.asarray(v.bump_deflection, float)])
+    bf = np.concatenate([np.asarray(v.bump_force, float)])
+    arrays = ModelArrays(par=par, minv=minv, J=np.ascontiguousarray(J), ke=np.array(ks), ce=np.array(cs),
+                         einfo=np.array(info), bump_elems=np.array(bump_elems, dtype=np.int64), bump_d=bd,
+                         bump_f=bf, body_x=body_x, body_m=body_m, body_iz=body_iz, body_dof=body_dof,
+                         ws_load=ws_load)
+    arrays.k_grav = k_grav  # type: ignore[attr-defined]
+    arrays.bump_clearance = v.bump_clearance  # type: ignore[attr-defined]
+    return arrays
+
+
+# ------------------------------------------------------------------------------------------- track (numba)
+def track_model_arrays(track) -> np.ndarray:
+    """Node table of the track for ``track_eval_nb``: columns s, curvature, cant, V^2, K1 = int(kappa ds),
+    M = int(s kappa ds) (both exact for curvature linear between nodes)."""
+    s = np.asarray(track.s, float)
+    k = np.asarray(track.curvature, float)
+    h = np.asarray(track.cant, float)
+    v2 = np.asarray(track.speed, float) ** 2
+    ds = np.diff(s)
+    dk = np.diff(k) / ds
+    K1 = np.concatenate([[0.0], np.cumsum(k[:-1] * ds + 0.5 * dk * ds**2)])
+    # int_{s_i}^{s_i + d} u (k_i + dk (u - s_i)) du, exact
+    seg_M = s[:-1] * k[:-1] * ds + (s[:-1] * dk + k[:-1]) * ds**2 / 2.0 + dk * ds**3 / 3.0
+    M = np.concatenate([[0.0], np.cumsum(seg_M)])
+    return np.ascontiguousarray(np.column_stack([s, k, h, v2, K1, M]))
+
+
+@njit(cache=True)
+def _seg(tr, x):
+    n = tr.shape[0]
+    if x <= tr[0, 0]:
+        return 0
+    if x >= tr[n - 1, 0]:
+        return n - 2
+    lo = 0
+    hi = n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if tr[mid, 0] <= x:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+@njit(cache=True)
+def track_eval_nb(tr, x, s0):
+    """(kappa, dkappa/ds, roll angle phi_t, dphi_t/ds, V^2, dV^2/ds, K1, M) at position x. Beyond the ends the
+    end values are held (curvature and cant constant, K1 and M continued exactly)."""
+    n = tr.shape[0]
+    i = _seg(tr, x)
+    ds = tr[i + 1, 0] - tr[i, 0]
+    inside = tr[0, 0] <= x <= tr[n - 1, 0]
+    if inside:
+        dk = (tr[i + 1, 1] - tr[i, 1]) / ds
+        dh = (tr[i + 1, 2] - tr[i, 2]) / ds
+        dv2 = (tr[i + 1, 3] - tr[i, 3]) / ds
+        d = x - tr[i, 0]
+        k = tr[i, 1] + dk * d
+        h = tr[i, 2] + dh * d
+        v2 = tr[i, 3] + dv2 * d
+        K1 = tr[i, 4] + tr[i, 1] * d + 0.5 * dk * d * d
+        M = tr[i, 5] + tr[i, 0] * tr[i, 1] * d + (tr[i, 0] * dk + tr[i, 1]) * d * d / 2.0 + dk * d * d * d / 3.0
+    else:
+        j = 0 if x < tr[0, 0] else n - 1
+        dk = 0.0
+        dh = 0.0
+        dv2 = 0.0
+        k = tr[j, 1]
+        h = tr[j, 2]
+        v2 = tr[j, 3]
+        d = x - tr[j, 0]
+        K1 = tr[j, 4] + k * d
+        M = tr[j, 5] + k * (x * x - tr[j, 0] * tr[j, 0]) / 2.0
+    sgn = 1.0 if k > 0.0 else (-1.0 if k < 0.0 else 0.0)
+    arg = h / s0
+    phi_t = -sgn * math.asin(arg)  # track roll angle, > 0 left side up (outer rail raised)
+    dphi = -sgn * dh / (s0 * math.sqrt(1.0 - arg * arg))
+    return k, dk, phi_t, dphi, v2, dv2, K1, M
+
+
+@njit(cache=True)
+def curve_offsets_nb(tr, s1, s2, s0):
+    """(Y, theta, dY/ds, dtheta/ds): lateral offset and heading of the centreline at s2 in the tangent frame at
+    s1, Y = int_{s1}^{s2} (s2 - u) kappa du, theta = int kappa du, and their rates as both points advance."""
+    k1, _, _, _, _, _, K1a, Ma = track_eval_nb(tr, s1, s0)
+    k2, _, _, _, _, _, K1b, Mb = track_eval_nb(tr, s2, s0)
+    theta = K1b - K1a
+    Y = s2 * theta - (Mb - Ma)
+    return Y, theta, theta - (s2 - s1) * k1, k2 - k1
+
+
+# --------------------------------------------------------------------------------------- contact (numba)
+def hertz_table(n: int = 801) -> np.ndarray:
+    """Dimensionless Hertz solution over ln(A/B): columns ln(A/B), a_hat, b_hat, K_hat with
+    a = a_hat (N / (E* (A+B)))^(1/3), b likewise, and the stiffness K = K_hat E* (A+B)^(-1/2) (N = K d^1.5)."""
+    from wearlib.contact.hertz import hertz_nb, hertz_stiffness_nb
+
+    lr = np.linspace(-9.0, 9.0, n)
+    out = np.empty((n, 4))
+    for i, x in enumerate(lr):
+        rho = math.exp(x)
+        A, B = rho / (1.0 + rho), 1.0 / (1.0 + rho)
+        a, b, _ = hertz_nb(A, B, 1.0, 1.0)
+        out[i] = x, a, b, hertz_stiffness_nb(A, B, 1.0)
+    return out
+
+
+@njit(cache=True)
+def hertz_eval_nb(ht, A, B):
+    """(a_hat, b_hat, K_hat) interpolated at the curvature ratio A/B (clamped to the table)."""
+    x = math.log(A / B)
+    n = ht.shape[0]
+    t = (x - ht[0, 0]) / (ht[1, 0] - ht[0, 0])
+    if t < 0.0:
+        t = 0.0
+    if t > n - 1.0:
+        t = n - 1.0
+    i = min(int(t), n - 2)
+    w = t - i
+    return (ht[i, 1] + w * (ht[i + 1, 1] - ht[i, 1]), ht[i, 2] + w * (ht[i + 1, 2] - ht[i, 2]),
+            ht[i, 3] + w * (ht[i + 1, 3] - ht[i, 3]))
+
+
+@njit(cache=True)
+def _load_share(Kc, gap, active, n, Q):
+    """Common approach e with sum_p Kc_p (e - gap_p)_+^1.5 = Q (Newton from above; convex, increasing)."""
+    e = 1e300
+    for p in range(n):
+        if active[p]:
+            e1 = gap[p] + (Q / Kc[p]) ** (2.0 / 3.0)
+            if e1 < e:
+                e = e1
+    tol = 1e-10 * e
+    for _ in range(40):
+        f = -Q
+        df = 0.0
+        for p in range(n):
+            if active[p] and e > gap[p]:
+                d = e - gap[p]
+                sd = math.sqrt(d)
+                f += Kc[p] * d * sd
+                df += 1.5 * Kc[p] * sd
+        if df <= 0.0:
+            break
+        step = f / df
+        e -= step
+        if abs(step) < tol:
+            break
+    return e
+
+
+@njit(cache=True)
+def rhs_nb(x, dx, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x,
+           body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, fratio,
+           diag, wdiag, update):
+    """Time derivative dx of the state x. Fills ``diag`` (4, 2, 2, N_DIAG) and ``wdiag`` (4, 2, N_WDIAG) with
+    the contact results; when ``update`` the lagged creep-force ratios ``fratio`` (4, 2, 2) are refreshed.
+    Returns (status, wheelset, side)."""
+    nq = N_Q
+    s = x[I_S]
+    s0 = par[P_S0]
+    r0 = par[P_R0]
+    mu = par[P_MU]
+    Gm = par[P_G]
+    nu = par[P_NU]
+    estar = par[P_ESTAR]
+    q = x[:nq]
+    qd = x[nq:2 * nq]
+    nb = body_x.shape[0]
+    # track at every body: kappa, dkappa/ds, phi_t, dphi_t/ds, V^2, dV^2/ds, K1, M
+    tb = np.empty((nb, 8))
+    for b in range(nb):
+        k, dk, ph, dph, v2, dv2, K1, M = track_eval_nb(tr, s + body_x[b], s0)
+        tb[b, 0] = k
+        tb[b, 1] = dk
+        tb[b, 2] = ph
+        tb[b, 3] = dph
+        tb[b, 4] = v2
+        tb[b, 5] = dv2
+        tb[b, 6] = K1
+        tb[b, 7] = M
+    v2c = tb[nb - 1, 4]  # the vehicle's speed: that of the carbody centre (last body)
+    V = math.sqrt(v2c)
+    Vdot = 0.5 * tb[nb - 1, 5]
+    gen = np.zeros(nq)
+    # ---- suspension elements
+    ne = J.shape[0]
+    fe = np.empty(ne)
+    de = np.empty(ne)
+    for e in range(ne):
+        d = 0.0
+        dd = 0.0
+        for k in range(nq):
+            d += J[e, k] * q[k]
+            dd += J[e, k] * qd[k]
+        kind = int(einfo[e, 0])
+        bp = int(einfo[e, 1])
+        bc = int(einfo[e, 2])
+        coef = einfo[e, 3]
+        if kind == K_ROLL:
+            d += coef * (tb[bp, 2] - tb[bc, 2])
+            dd += coef * (tb[bp, 3] - tb[bc, 3]) * V
+        else:
+            theta = tb[bc, 6] - tb[bp, 6]
+            if kind == K_LAT:
+                Y = (s + body_x[bc]) * theta - (tb[bc, 7] - tb[bp, 7])
+                dY = theta - (body_x[bc] - body_x[bp]) * tb[bp, 0]
+                d += coef * Y
+                dd += coef * dY * V
+            else:
+                d += coef * theta
+                dd += coef * (tb[bc, 0] - tb[bp, 0]) * V
+        wsr = int(einfo[e, 4])
+        if wsr >= 0:  # primary roll: the wheelset roll from the contact table
+            t = (q[2 * wsr] - u0) / du
+            i0 = int(math.floor(t))
+            if i0 < 0:
+                i0 = 0
+            if i0 > croll.shape[0] - 2:
+                i0 = croll.shape[0] - 2
+            w = t - i0
+            d -= croll[i0] + w * (croll[i0 + 1] - croll[i0])
+            dd -= (croll[i0 + 1] - croll[i0]) / du * qd[2 * wsr]
+        f = ke[e] * d + ce[e] * dd
+        fe[e] = f
+        de[e] = d
+        for k in range(nq):
+            if J[e, k] != 0.0:
+                gen[k] -= J[e, k] * f
+    # ---- bump stops on the secondary lateral deflections
+    for j in range(bump_elems.shape[0]):
+        e = bump_elems[j]
+        d = de[e]
+        ad = abs(d) - bump_clear
+        if ad > 0.0:
+            m = bump_d.shape[0]
+            if ad >= bump_d[m - 1]:
+                fb = bump_f[m - 1] + (ad - bump_d[m - 1]) * (bump_f[m - 1] - bump_f[m - 2]) / (
+                    bump_d[m - 1] - bump_d[m - 2])
+            else:
+                kk = 0
+                while bump_d[kk + 1] < ad:
+                    kk += 1
+                fb = bump_f[kk] + (ad - bump_d[kk]) * (bump_f[kk + 1] - bump_f[kk]) / (bump_d[kk + 1] - bump_d[kk])
+            fb = fb if d > 0.0 else -fb
+            for k in range(nq):
+                if J[e, k] != 0.0:
+                    gen[k] -= J[e, k] * fb
+    # ---- gravity roll stiffness
+    for k in range(nq):
+        gen[k] -= k_grav[k] * q[k]
+    # ---- inertial loads of the rotating, canted track frame
+    for b in range(nb):
+        kb = tb[b, 0]
+        phb = tb[b, 2]
+        i = body_dof[b]
+        gen[i] -= body_m[b] * (v2c * kb * math.cos(phb) + GRAVITY * math.sin(phb))
+        gen[i + 1] -= body_iz[b] * (v2c * tb[b, 1] + Vdot * kb)
+    # ---- contact
+    status = 0
+    bad_ws = -1
+    bad_side = -1
+    nint = ct.shape[0]
+    geo = np.empty((2, 2, N_FIELDS))
+    act = np.zeros((2, 2), dtype=np.bool_)
+    sc = np.zeros((5, 2))  # per patch of one wheel: K * c, gap, K, a / N^(1/3), b / N^(1/3)
+    for i in range(4):
+        kw = tb[i, 0]
+        phw = tb[i, 2]
+        u = q[2 * i]
+        psi = q[2 * i + 1]
+        ud = qd[2 * i]
+        psid = qd[2 * i + 1]
+        om = x[I_OMEGA + i]
+        t = (u - u0) / du
+        k0 = int(math.floor(t))
+        if k0 < 0 or k0 >= nint:
+            status = ST_OFF_TABLE
+            bad_ws = i
+            bad_side = 0 if u > 0.0 else 1
+            k0 = 0 if k0 < 0 else nint - 1
+            t = float(k0) if u < u0 else float(k0 + 1)
+        w = t - k0
+        roll = croll[k0] + w * (croll[k0 + 1] - croll[k0])
+        droll = (croll[k0 + 1] - croll[k0]) / du
+        ddz = (cdz[k0 + 1] - cdz[k0]) / du
+        rolld = droll * ud
+        Omega = V / r0 + om
+        lev0 = 0.0
+        lev1 = 0.0
+        rad0 = 0.0
+        rad1 = 0.0
+        for j in range(2):
+            gmin = 1e9
+            for p in range(2):
+                act[j, p] = cex[k0, 0, j, p] or cex[k0, 1, j, p]
+                if act[j, p]:
+                    for f in range(N_FIELDS):
+                        geo[j, p, f] = ct[k0, 0, j, p, f] + w * (ct[k0, 1, j, p, f] - ct[k0, 0, j, p, f])
+                    if geo[j, p, F_GAP] < gmin:
+                        gmin = geo[j, p, F_GAP]
+                        if j == 0:
+                            lev0 = geo[j, p, F_YC] - u
+                            rad0 = geo[j, p, F_R]
+                        else:
+                            lev1 = geo[j, p, F_YC] - u
+                            rad1 = geo[j, p, F_R]
+        # wheel loads from the wheelset's vertical and roll equilibrium (docs/vehicle_model.md)
+        wtot = ws_load[i] * (GRAVITY * math.cos(phw) - v2c * kw * math.sin(phw))
+        mbox = fe[3 * i + 2]  # roll moment of the primary on the wheelset
+        # quasi-static lateral contact force = -(primary lateral force + inertial lateral force on the wheelset)
+        h_lat = fe[3 * i] + body_m[i] * (v2c * kw * math.cos(phw) + GRAVITY * math.sin(phw))
+        rmom = -mbox - 0.5 * (rad0 + rad1) * h_lat
+        QL = (rmom - wtot * lev1) / (lev0 - lev1)
+        QR = wtot - QL
+        for j in range(2):
+            Qw = QL if j == 0 else QR
+            sg = 1.0 if j == 0 else -1.0
+            wdiag[i, j, W_Q] = Qw
+            if not (Qw > 0.0):
+                if status == 0:
+                    status = ST_NO_CONTACT
+                    bad_ws = i
+                    bad_side = j
+                for p in range(2):
+                    diag[i, j, p, D_ACTIVE] = 0.0
+                wdiag[i, j, W_Y] = 0.0
+                continue
+            for p in range(2):
+                if act[j, p]:
+                    A = geo[j, p, F_A]
+                    B = geo[j, p, F_B]
+                    if not (A > 1e-6):
+                        A = 1e-6
+                    if not (B > 1e-6):
+                        B = 1e-6
+                    a_h, b_h, k_h = hertz_eval_nb(ht, A, B)
+                    sab = (1.0 / (estar * (A + B))) ** (1.0 / 3.0)
+                    sc[3, p] = a_h * sab
+                    sc[4, p] = b_h * sab
+                    sc[2, p] = k_h * estar / math.sqrt(A + B)
+                    dl = geo[j, p, F_DELTA]
+                    c = math.cos(dl) + fratio[i, j, p] * math.sin(dl)
+                    if c < 0.2:
+                        c = 0.2
+                    sc[0, p] = sc[2, p] * c
+                    sc[1, p] = geo[j, p, F_GAP]
+            e_app = _load_share(sc[0], sc[1], act[j], 2, Qw)
+            ylat = 0.0
+            for p in range(2):
+                if not act[j, p] or e_app <= sc[1, p]:
+                    diag[i, j, p, D_ACTIVE] = 0.0
+                    continue
+                dpen = e_app - sc[1, p]
+                N = sc[2, p] * dpen * math.sqrt(dpen)
+                n13 = N ** (1.0 / 3.0)
+                a = sc[3, p] * n13
+                b = sc[4, p] * n13
+                dl = geo[j, p, F_DELTA]
+                rr = geo[j, p, F_R]
+                yc = geo[j, p, F_YC]
+                lv = yc - u
+                cd = math.cos(dl)
+                sd = math.sin(dl)
+                # creepages (docs/vehicle_model.md): rigid slip of the wheel relative to the rail over V
+                xi = (V * (1.0 - kw * yc) - Omega * rr - psid * lv) / V
+                s_y = ud + rr * rolld - Omega * rr * psi
+                s_z = ddz * ud + lv * rolld
+                eta = (sg * s_y * cd + s_z * sd) / V
+                phi = (-Omega * math.sin(dl - sg * roll) + sg * (psid + V * kw) * cd) / V
+                Fx, Fy, Mz = creep_forces_nb(ctab, caxes, a, b, xi, eta, phi, N, mu, Gm, nu)
+                fy_tr = sg * (-N * sd + Fy * cd)
+                gen[2 * i] += fy_tr
+                gen[2 * i + 1] += -lv * Fx + sg * Mz * cd
+                ylat -= sg * fy_tr
+                if update:
+                    fratio[i, j, p] = Fy / N
+                dg = diag[i, j, p]
+                dg[D_N] = N
+                dg[D_A] = a
+                dg[D_B] = b
+                dg[D_P0] = 3.0 * N / (2.0 * math.pi * a * b)
+                dg[D_XI] = xi
+                dg[D_ETA] = eta
+                dg[D_PHI] = phi
+                dg[D_FX] = Fx
+                dg[D_FY] = Fy
+                dg[D_MZ] = Mz
+                dg[D_YW] = geo[j, p, F_YW]
+                dg[D_YR] = geo[j, p, F_YR]
+                dg[D_DELTA] = dl
+                dg[D_R] = rr
+                dg[D_ACTIVE] = 1.0
+            wdiag[i, j, W_Y] = ylat
+        # gyroscopic yaw moment of the spinning wheelset rolling at rolld
+        gen[2 * i + 1] -= par[P_IWY] * Omega * rolld
+    # ---- accelerations
+    for k in range(nq):
+        dx[k] = qd[k]
+        dx[nq + k] = gen[k] * minv[k]
+    for i in range(4):
+        torque = 0.0
+        for j in range(2):
+            for p in range(2):
+                if diag[i, j, p, D_ACTIVE] > 0.0:
+                    torque -= diag[i, j, p, D_R] * diag[i, j, p, D_FX]
+        dx[I_OMEGA + i] = torque / par[P_IWY]
+    dx[I_S] = V
+    return status, bad_ws, bad_side
+
+
+# ----------------------------------------------------------------------------------- stepping (numba)
+# The time loop lives in this module, beside the right-hand side it inlines: numba's on-disk cache is keyed on
+# the source file of the cached function only, so a loop cached in another file would keep running an old
+# right-hand side after this file changes.
+@njit(cache=True)
+def run_nb(x0, dt, n_steps, n_sub, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear,
+           k_grav, body_x, body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab,
+           caxes, out_t, out_x, out_diag, out_wdiag):
+    """Integrate n_steps of dt from x0; sample every n_sub steps (sample 0 at t = 0).
+
+    Returns (status, step, wheelset, side, n_samples)."""
+    x = x0.copy()
+    n = x.shape[0]
+    k1 = np.zeros(n)
+    k2 = np.zeros(n)
+    k3 = np.zeros(n)
+    k4 = np.zeros(n)
+    xt = np.zeros(n)
+    diag = np.zeros((4, 2, 2, N_DIAG))
+    wdiag = np.zeros((4, 2, N_WDIAG))
+    sdiag = np.zeros((4, 2, 2, N_DIAG))
+    swdiag = np.zeros((4, 2, N_WDIAG))
+    fratio = np.zeros((4, 2, 2))
+    nadal_time = np.zeros((4, 2))
+    n_out = 0
+    # initialise the lagged ratios at the initial state (two passes)
+    for _ in range(3):
+        rhs_nb(x, k1, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x,
+               body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, fratio,
+               diag, wdiag, True)
+    for step in range(n_steps + 1):
+        st, bw, bs = rhs_nb(x, k1, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav,
+                            body_x, body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht,
+                            ctab, caxes, fratio, diag, wdiag, True)
+        finite = True
+        for k in range(n):
+            if not math.isfinite(x[k]) or not math.isfinite(k1[k]):
+                finite = False
+                break
+        if not finite:
+            return ST_NONFINITE, step, -1, -1, n_out
+        if st != ST_OK:
+            return st, step, bw, bs, n_out
+        # flange climb: loaded contact beyond the flange's steepest point (towards the tip)
+        for i in range(4):
+            for j in range(2):
+                for p in range(2):
+                    if diag[i, j, p, D_ACTIVE] > 0.0 and diag[i, j, p, D_YW] < par[P_FLANGE_YW]:
+                        return ST_CLIMB, step, i, j, n_out
+                yq = wdiag[i, j, W_Y] / wdiag[i, j, W_Q]
+                if yq > par[P_NADAL]:
+                    nadal_time[i, j] += dt
+                    V = k1[I_S]
+                    if nadal_time[i, j] * V > par[P_NADAL_TIME_M]:
+                        return ST_NADAL, step, i, j, n_out
+                else:
+                    nadal_time[i, j] = 0.0
+        if step % n_sub == 0:
+            if n_out < out_t.shape[0]:
+                out_t[n_out] = step * dt
+                out_x[n_out, :] = x
+                out_diag[n_out] = diag
+                out_wdiag[n_out] = wdiag
+                n_out += 1
+        if step == n_steps:
+            break
+        for k in range(n):
+            xt[k] = x[k] + 0.5 * dt * k1[k]
+        rhs_nb(xt, k2, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x,
+               body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, fratio,
+               sdiag, swdiag, False)
+        for k in range(n):
+            xt[k] = x[k] + 0.5 * dt * k2[k]
+        rhs_nb(xt, k3, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x,
+               body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, fratio,
+               sdiag, swdiag, False)
+        for k in range(n):
+            xt[k] = x[k] + dt * k3[k]
+        rhs_nb(xt, k4, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x,
+               body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, fratio,
+               sdiag, swdiag, False)
+        for k in range(n):
+            x[k] += dt / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
+    return ST_OK, n_steps, -1, -1, n_out
+
+
+@njit(cache=True)
+def rhs_once_nb(x, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x, body_m,
+                body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, fratio):
+    """One evaluation of the right-hand side (for linearisation): (dx, diag, wdiag, status)."""
+    dx = np.zeros(N_STATE)
+    diag = np.zeros((4, 2, 2, N_DIAG))
+    wdiag = np.zeros((4, 2, N_WDIAG))
+    st, _, _ = rhs_nb(x, dx, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x,
+                      body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes,
+                      fratio, diag, wdiag, False)
+    return dx, diag, wdiag, st
