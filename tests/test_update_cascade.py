@@ -173,3 +173,16 @@ def test_conicity_of_the_new_profile_on_request(wheel):
     assert m["conicity_distance_m"] == m["cumulative_distance_m"]
     # the tread hollowed by 0.1 mm at the taping line changes the conicity
     assert m["conicity_3mm"] != pytest.approx(m["conicity_3mm_current"], rel=1e-3)
+
+
+def test_bad_inputs_fail_before_any_work(wheel):
+    with pytest.raises(ValueError, match="mission distance"):
+        update_iteration(wheel, GRID, _wear(), 0.0, iteration=0, max_iterations=2)
+    with pytest.raises(ValueError, match="ws1"):
+        update_iteration(wheel, GRID, {"ws2_left": _wear()["ws2_left"]}, MISSION, iteration=0, max_iterations=2)
+    with pytest.raises(ValueError, match="shape"):
+        update_iteration(wheel, GRID[:-1], _wear(), MISSION, iteration=0, max_iterations=2)
+    from wearlib.update import UpdateConfigError
+
+    with pytest.raises(UpdateConfigError, match="update.wheel"):
+        update_iteration(wheel, GRID, _wear(), MISSION, iteration=0, max_iterations=2, config={"wheel": "front"})

@@ -90,7 +90,7 @@ def _profile_metrics(new, current, si: Mapping[str, float]) -> dict[str, Any]:
         w[:-1] += 0.5 * np.diff(s)
         w[1:] += 0.5 * np.diff(s)
         w = np.where(zone, w, 0.0)
-        out["rms_change_m"] = float(np.sqrt(np.dot(w, ((z_new - z_old) * nz) ** 2) / w.sum()))
+        out["rms_change_m"] = float(np.sqrt(np.dot(w, ((z_new - z_old) * nz) ** 2) / w.sum())) if w.sum() > 0 else 0.0
     else:
         out["curvature_growth_per_m"] = None
         out["curvature_growth_y_m"] = None
@@ -133,6 +133,11 @@ def update_iteration(
                          "iteration < max_iterations")
     if contact_table_profile not in ("current", "new"):
         raise ValueError(f"contact_table_profile = {contact_table_profile!r}: expected 'current' or 'new'")
+    if not np.isfinite(mission_distance) or mission_distance <= 0:
+        raise ValueError(f"mission distance = {mission_distance!r} m: expected a positive distance (the length "
+                         "of the simulated mission, e.g. wear_stats.json track_length_m)")
+    if getattr(profile, "kind", None) != "wheel":
+        raise ValueError(f"update_iteration: expected a wheel Profile, got {profile!r}")
     if is_stopped(previous_metrics):
         return pass_through(profile, previous_metrics, iteration)
     cumulative_before = float(previous_metrics["cumulative_distance_m"]) if previous_metrics else 0.0
@@ -184,9 +189,7 @@ def update_iteration(
 
     try:
         step = step_scale(float(sized_on.max()), float(mission_distance), cfg, cumulative_before)
-    except ValueError as exc:
-        if not np.isfinite(mission_distance) or mission_distance <= 0:
-            raise
+    except ValueError as exc:  # no wear to size a max-depth step on
         return _refused(profile, metrics, cumulative_before, f"no step: {exc}", si, iteration, max_iterations, cfg)
 
     applied = smoothed * step.scale

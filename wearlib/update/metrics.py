@@ -3,10 +3,10 @@
 Every value is SI and its key names its unit (``_m``, ``_m2``, ``_per_m``); the figures convert to mm/km.
 Status, in order of precedence:
 
-- ``unstable``: the update was refused (fold, self-intersection, a profile the Profile class rejects, no
-  wear to size the step on), the flange metrics cannot be measured on the new profile, or the new profile's curvature spikes (maximum curvature in the worn zone above
-  ``stability.max_curvature_per_mm``, or a curvature growth in one step above ``curvature_jump_per_mm``:
-  see :func:`curvature_growth`);
+- ``unstable``: the update was refused (fold, self-intersection, a profile the Profile class or the contact
+  geometry rejects, no wear to size the step on), the flange metrics cannot be measured on the new profile,
+  or its curvature spikes (maximum curvature in the worn zone above ``stability.max_curvature_per_mm``, or a
+  curvature growth in one step above ``curvature_jump_per_mm``: see :func:`curvature_growth`);
 - ``limit-reached``: a maintenance limit is reached (Sd <= Sd_min, Sh >= Sh_max, qR <= qR_min,
   conicity >= conicity_max); ``limits_reached`` lists which;
 - ``last-iteration``: the iteration is the last of the static DAG (iterations are 0 ... max_iterations - 1);
