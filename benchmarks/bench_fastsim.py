@@ -48,8 +48,9 @@ def main() -> None:
     small = tuple(x[:8] for x in args)
     for n in (20, 40):  # compile and warm up
         fastsim_batch(*small, G=82e9, nu=0.28, nx=n, ny=n)
-    print(f"FASTSIM batch, {m} patches per call (best of 3), numba threads available: {numba.config.NUMBA_NUM_THREADS}")
-    print(f"{'grid':>7} {'threads':>7} {'strategy':>9} {'bound':>9} {'patches/s':>11} {'us/patch':>9} {'cpu us/patch':>12}")
+    print(f"FASTSIM batch, {m} patches per call (best of 3), numba threads: {numba.config.NUMBA_NUM_THREADS}")
+    print(f"{'grid':>7} {'threads':>7} {'strategy':>9} {'bound':>9} {'patches/s':>11} {'us/patch':>9} "
+          f"{'cpu us/patch':>12}")
     results = {}
     for threads in (1, 2):
         numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))

@@ -235,7 +235,8 @@ def _hertz_arrays(A, B, N, E, nu):
     _check_positive("N (normal force, N)", N_, allow_zero=True)
     _check_positive("E (Young's modulus, Pa)", E_)
     if np.any(~np.isfinite(nu_) | (nu_ < 0.0) | (nu_ >= 0.5)):
-        raise ValueError(f"hertz: nu (Poisson ratio) must be in [0, 0.5), got {nu_[(nu_ < 0) | (nu_ >= 0.5) | ~np.isfinite(nu_)].ravel()[0]!r}")
+        bad = nu_[(nu_ < 0) | (nu_ >= 0.5) | ~np.isfinite(nu_)].ravel()[0]
+        raise ValueError(f"hertz: nu (Poisson ratio) must be in [0, 0.5), got {bad!r}")
     shape = A_.shape
     estar = E_ / (2.0 * (1.0 - nu_**2))
     flat = [np.ascontiguousarray(v).ravel().copy() for v in (A_, B_, N_, estar)]

@@ -181,9 +181,11 @@ def kalker_coefficients(a_over_b, nu):
     Poisson ratio nu; arrays broadcast. C33 is the FASTSIM-consistent approximation (module docstring)."""
     g, n = np.broadcast_arrays(np.asarray(a_over_b, dtype=float), np.asarray(nu, dtype=float))
     if np.any(~np.isfinite(g) | (g <= 0.0)):
-        raise ValueError(f"kalker_coefficients: a_over_b must be finite and > 0, got {g[~np.isfinite(g) | (g <= 0)].ravel()[0]!r}")
+        bad = g[~np.isfinite(g) | (g <= 0)].ravel()[0]
+        raise ValueError(f"kalker_coefficients: a_over_b must be finite and > 0, got {bad!r}")
     if np.any(~np.isfinite(n) | (n < 0.0) | (n >= 0.5)):
-        raise ValueError(f"kalker_coefficients: nu must be in [0, 0.5), got {n[~np.isfinite(n) | (n < 0) | (n >= 0.5)].ravel()[0]!r}")
+        bad = n[~np.isfinite(n) | (n < 0) | (n >= 0.5)].ravel()[0]
+        raise ValueError(f"kalker_coefficients: nu must be in [0, 0.5), got {bad!r}")
     shape = g.shape
     gf = np.ascontiguousarray(g).ravel().copy()
     nf = np.ascontiguousarray(n).ravel().copy()
@@ -200,7 +202,8 @@ def flexibilities(a, b, G, nu):
     a_, b_, G_ = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a, b, G)))
     for name, v in (("a", a_), ("b", b_), ("G", G_)):
         if np.any(~np.isfinite(v) | (v <= 0.0)):
-            raise ValueError(f"flexibilities: {name} must be finite and > 0, got {v[~np.isfinite(v) | (v <= 0)].ravel()[0]!r}")
+            bad = v[~np.isfinite(v) | (v <= 0)].ravel()[0]
+            raise ValueError(f"flexibilities: {name} must be finite and > 0, got {bad!r}")
     c11, c22, c23, _ = kalker_coefficients(a_ / b_, nu)
     L1 = 8.0 * a_ / (3.0 * c11 * G_)
     L2 = 8.0 * a_ / (3.0 * c22 * G_)
