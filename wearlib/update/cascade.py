@@ -138,6 +138,9 @@ def update_iteration(
                          "of the simulated mission, e.g. wear_stats.json track_length_m)")
     if getattr(profile, "kind", None) != "wheel":
         raise ValueError(f"update_iteration: expected a wheel Profile, got {profile!r}")
+    if previous_metrics is not None and previous_metrics.get("iteration") not in (None, iteration - 1):
+        raise ValueError(f"previous_metrics are of iteration {previous_metrics.get('iteration')}, expected "
+                         f"{iteration - 1} for iteration {iteration}")
     if is_stopped(previous_metrics):
         return pass_through(profile, previous_metrics, iteration)
     cumulative_before = float(previous_metrics["cumulative_distance_m"]) if previous_metrics else 0.0
@@ -177,6 +180,8 @@ def update_iteration(
         # the distance at which the contact table's profile ran: before this step for the current profile
         "start_distance_m": cumulative_before,
         "conicity_distance_m": (cumulative_before if contact_table_profile == "current" else None),
+        "unstable_at_y_m": None,
+        "attempted_step_distance_m": None,
     }
     area_raw = metrics["mission_worn_area_m2"]
     metrics["smoothing_area_change"] = (
