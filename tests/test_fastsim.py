@@ -390,3 +390,37 @@ def test_codes_and_bad_input():
         fastsim_batch([6e-3, 6e-3], [6e-3, 0.0], 0, 0, 0, 1e4, 0.3, 20.0, G=G, nu=NU)
     with pytest.raises(ValueError, match=r"eta\[0\]"):
         fastsim_batch([6e-3], [6e-3], 0, np.inf, 0, 1e4, 0.3, 20.0, G=G, nu=NU)
+
+
+def test_kernel_callable_from_other_numba_code_and_v_scaling():
+    from numba import njit
+
+    @njit
+    def caller(V):
+        n = 12
+        pz = np.empty((n, n))
+        px = np.empty((n, n))
+        py = np.empty((n, n))
+        wx = np.empty((n, n))
+        wy = np.empty((n, n))
+        w = np.empty((n, n))
+        slip = np.empty((n, n), dtype=np.uint8)
+        f = fastsim_patch_nb(6e-3, 8e-3, 1e-3, 5e-4, 0.5, 5e4, 0.3, 82e9, 3.5, 3.2, 1.4, V, n, n,
+                             FLEX_THREE, BOUND_PARABOLIC, pz, px, py, wx, wy, w, slip)
+        return f, w.sum()
+
+    (f1, w1), (f2, w2) = caller(10.0), caller(30.0)
+    assert f1 == f2  # forces do not depend on the rolling speed
+    assert w2 == pytest.approx(3.0 * w1, rel=1e-12) and w1 > 0  # slip velocities scale with V
+
+
+def test_spin_moment_matches_the_documented_c33_approximation():
+    """At vanishing spin FASTSIM gives Mz = -(8 a^2 b^3 / 15) phi / L3 = -G c^4 C33 phi with the C33 that
+    kalker_coefficients returns (its documented FASTSIM-consistent approximation)."""
+    for g in (0.3, 1.0, 3.0):
+        a = 6e-3
+        b = a / g
+        phi = 1e-6
+        _, _, _, c33 = kalker_coefficients(g, NU)
+        mz = fastsim(a, b, 0, 0, phi, 8e4, 0.3, G, NU, nx=60, ny=60).Mz
+        assert mz == pytest.approx(-G * (a * b) ** 2 * c33 * phi, rel=5e-3)

@@ -107,3 +107,9 @@ def test_bad_input():
         kalker_coefficients(1.0, 0.5)
     with pytest.raises(ValueError, match="G"):
         flexibilities(1e-3, 1e-3, -1.0, 0.28)
+
+
+def test_continuous_at_a_over_b_one():
+    lo = np.array(kalker_coefficients(1.0 - 1e-9, 0.28)[:3])
+    hi = np.array(kalker_coefficients(1.0 + 1e-9, 0.28)[:3])
+    np.testing.assert_allclose(lo, hi, rtol=1e-7)
