@@ -138,3 +138,18 @@ def test_conicity_of_new_profiles_starts_from_the_initial_value():
     series[0]["conicity_3mm_current"] = 0.5  # above the limit at the start: observed at 0 km
     d = distance_to_limit(metrics_table({"g": series})).set_index("quantity")
     assert d.loc["conicity", "method"] == "observed" and d.loc["conicity", "distance_m"] == 0.0
+
+
+def test_figure_files_are_deterministic(tmp_path):
+    from wearlib.report.style import save_figure
+    from wearlib.report.summary import timings_figure
+
+    table = pd.DataFrame({"rule": ["simulate", "wear"], "jobs": [2, 4], "total_s": [20.0, 4.0],
+                          "mean_s": [10.0, 1.0], "max_s": [12.0, 1.5], "max_rss_mb": [300.0, 120.0]})
+    a = save_figure(timings_figure(table), tmp_path / "a", dpi=40)
+    b = save_figure(timings_figure(table), tmp_path / "b", dpi=40)
+    assert [p.suffix for p in a] == [".png", ".svg"]
+    for pa, pb in zip(a, b):
+        assert pa.read_bytes() == pb.read_bytes()
+    with pytest.raises(ValueError, match="format"):
+        save_figure(timings_figure(table), [tmp_path / "c.jpg"])

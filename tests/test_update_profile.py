@@ -109,3 +109,24 @@ def test_bad_inputs_raise_clear_errors():
         _remove(y, np.zeros(11), np.full(11, -1e-6))
     with pytest.raises(ValueError, match="strictly increasing"):
         remove_wear_arrays(y[::-1], np.zeros(11), y, np.zeros(11), flange_back_limit=FB, field_side_limit=FS)
+
+
+def test_optional_profile_smoothing_acts_on_the_change_only():
+    from wearlib.update.smoothing import gaussian_sigma, worn_area
+
+    y = np.linspace(-0.065, 0.055, 2401)
+    z = np.where(y < -0.02, 0.5 * (y + 0.02) ** 2 / 0.02, 0.0)  # a curved part that must not be flattened
+    d = np.where(np.abs(y - 0.01) < 0.25e-3, 0.1e-3, 0.0)  # a 0.5 mm wide notch on the flat tread
+    plain = _remove(y, z, d)
+    smooth = _remove(y, z, d, profile_smoothing_cutoff=2e-3)
+    assert plain.valid and smooth.valid
+    change_plain, change_smooth = z - plain.z, z - smooth.z
+    assert change_plain.max() == pytest.approx(0.1e-3)
+    # the change is spread by the Gaussian (sigma = 0.375 mm for a 2 mm cutoff): its peak falls, its area stays
+    sigma = gaussian_sigma(2e-3)
+    assert change_smooth.max() < 0.6 * change_plain.max()
+    assert worn_area(y, change_smooth) == pytest.approx(worn_area(y, change_plain), rel=1e-6)
+    far = np.abs(y - 0.01) > 6 * sigma
+    np.testing.assert_allclose(smooth.z[far], z[far], rtol=0, atol=1e-12)  # the unworn shape is kept exactly
+    outside = (y < FB) | (y > FS)
+    np.testing.assert_array_equal(smooth.z[outside], z[outside])
