@@ -226,6 +226,23 @@ def test_conformal_patches_get_a_positive_b_and_a_flag():
     assert row["conformal"] and row["B"] == pytest.approx(geo.B_FLOOR_RATIO * row["A"])
 
 
+def test_noisy_measured_profile_keeps_every_shift_and_smoothing_restores_the_curvatures(new_pair, coarse_table):
+    wheel, rail = new_pair
+    rng = np.random.default_rng(7)
+    noisy = _profile(wheel.y, wheel.z + rng.normal(0.0, 0.5e-6, wheel.y.size), "wheel", "noisy S1002")
+    shifts = coarse_table["shift"].unique()
+    raw = geo.contact_table(noisy, rail, shifts=shifts)
+    assert raw["shift"].nunique() == shifts.size  # micro-minima of the noise do not lose a shift
+    smooth = geo.contact_table(noisy, rail, shifts=shifts, smoothing_wavelength=0.004)
+    a, b = geo.touching_patches(coarse_table), geo.touching_patches(smooth)
+    m = a.merge(b, on=["shift", "side"], suffixes=("_clean", "_smooth"))
+    sel = m[(m["shift"].abs() >= 1.5 * MM) & (m["shift"].abs() <= 4.5 * MM)]
+    np.testing.assert_allclose(sel["y_wheel_smooth"], sel["y_wheel_clean"], atol=0.1 * MM)
+    np.testing.assert_allclose(sel["B_smooth"], sel["B_clean"], rtol=0.15)
+    assert geo.equivalent_conicity(smooth) == pytest.approx(geo.equivalent_conicity(coarse_table), abs=2e-3)
+    assert np.abs(geo.touching_patches(raw)["ky_wheel"]).max() > 10 * np.abs(b["ky_wheel"]).max()
+
+
 # ------------------------------------------------------------------------------------------ synthetic pairs
 
 def _profile(y, z, kind, name):

@@ -387,7 +387,10 @@ def solve_roll_nb(u, pl, wvl, wdl, rvl, rdl, pr, wvr, wdr, rvr, rdr, work_l, wor
         fr, nr2 = scan_candidates_nb(-u, pr[P_R0], c1, -s1, pr, wvr, wdr, rvr, rdr, work_r, stride, cr_)
         ncand[0] = nl2
         ncand[1] = nr2
-        if fl >= drop - 1e-11 and fr >= drop - 1e-11:
+        # tolerance 1e-11 m, relaxed in later rounds (to 1e-5 m) where noisy profiles leave micro-minima that
+        # the windowed and the full-scan refinements resolve differently
+        tol = 1e-11 * 100.0 ** _round
+        if fl >= drop - tol and fr >= drop - tol:
             return phi, drop, True
         start = phi
     ncand[0] = 0

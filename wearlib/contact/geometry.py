@@ -38,7 +38,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 import pandas as pd
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import CubicSpline, make_smoothing_spline
 
 from wearlib._io import atomic_output
 from wearlib.contact import _geometry_kernels as _k
@@ -141,11 +141,22 @@ def _profile_points(profile: Any, what: str) -> tuple[np.ndarray, np.ndarray]:
     return y[keep], z[keep]
 
 
-def _sample(y: np.ndarray, z: np.ndarray, lo: float, hi: float, step: float, what: str) -> _Sampled:
-    """Interpolating cubic spline through the points, sampled on a uniform grid over [lo, hi]."""
+def _sample(y: np.ndarray, z: np.ndarray, lo: float, hi: float, step: float, what: str,
+            smoothing_wavelength: float = 0.0) -> _Sampled:
+    """Cubic spline through the points (interpolating, or smoothing), sampled on a uniform grid over [lo, hi].
+
+    With ``smoothing_wavelength`` L > 0 a cubic smoothing spline replaces the interpolating one. It minimises
+    sum (z_i - f(y_i))^2 + lam integral f''^2 (Reinsch 1967); for points spaced h the sum is about
+    (1/h) integral (z - f)^2, so a wave of wavenumber k is passed with the factor 1 / (1 + lam h k^4), and
+    lam = (L / (2 pi))^4 / h halves a wave of length L: measurement noise does not reach the curvatures.
+    """
     if hi - lo < 10 * step:
         raise ContactGeometryError(f"{what}: usable range {lo * 1e3:.3f} ... {hi * 1e3:.3f} mm is too short")
-    spline = CubicSpline(y, z, bc_type="not-a-knot", extrapolate=False)
+    if smoothing_wavelength > 0.0:
+        h = (y[-1] - y[0]) / (y.size - 1)
+        spline = make_smoothing_spline(y, z, lam=(smoothing_wavelength / (2.0 * math.pi)) ** 4 / h)
+    else:
+        spline = CubicSpline(y, z, bc_type="not-a-knot", extrapolate=False)
     n = int(math.floor((hi - lo) / step + 1e-9)) + 1
     grid = lo + step * np.arange(n)
     grid[-1] = min(grid[-1], hi)
@@ -156,7 +167,7 @@ def _sample(y: np.ndarray, z: np.ndarray, lo: float, hi: float, step: float, wha
                     np.ascontiguousarray(d2))
 
 
-def _wheel_sampled(wheel: Any, step: float) -> _Sampled:
+def _wheel_sampled(wheel: Any, step: float, smoothing_wavelength: float = 0.0) -> _Sampled:
     kind = getattr(wheel, "kind", "wheel")
     if kind != "wheel":
         raise ContactGeometryError(f"wheel: expected a profile of kind 'wheel', got kind {kind!r}")
@@ -167,7 +178,7 @@ def _wheel_sampled(wheel: Any, step: float) -> _Sampled:
                                    f"the taping line, found y = {y[tip] * 1e3:.3f} mm")
     if not (y[tip] < 0 < y[-1]):
         raise ContactGeometryError("wheel: profile must span the taping line (y = 0)")
-    return _sample(y[tip:], z[tip:], y[tip], y[-1], step, "wheel")
+    return _sample(y[tip:], z[tip:], y[tip], y[-1], step, "wheel", smoothing_wavelength)
 
 
 def _rail_drawn_points(rail: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -185,7 +196,8 @@ def _rail_drawn_points(rail: Any) -> tuple[np.ndarray, np.ndarray]:
     return y, z
 
 
-def _rail_sampled(y: np.ndarray, z: np.ndarray, step: float, max_slope: float) -> _Sampled:
+def _rail_sampled(y: np.ndarray, z: np.ndarray, step: float, max_slope: float,
+                  smoothing_wavelength: float = 0.0) -> _Sampled:
     crown = int(np.argmin(z))
     slope = np.diff(z) / np.diff(y)
     lo = crown
@@ -194,7 +206,7 @@ def _rail_sampled(y: np.ndarray, z: np.ndarray, step: float, max_slope: float) -
     hi = crown
     while hi < y.size - 1 and abs(slope[hi]) <= max_slope:
         hi += 1
-    return _sample(y[lo:hi + 1], z[lo:hi + 1], y[lo], y[hi], step, "rail")
+    return _sample(y[lo:hi + 1], z[lo:hi + 1], y[lo], y[hi], step, "rail", smoothing_wavelength)
 
 
 def _rail_placement(y: np.ndarray, z: np.ndarray, inclination: float, gauge: float, gauge_depth: float,
@@ -233,10 +245,10 @@ def _check_positive(name: str, value: float, lo: float, hi: float, unit: str = "
 
 def _prepare_side(wheel: Any, rail: Any, *, gauge: float, flange_back_distance: float, inclination: float,
                   wheel_radius: float, taping_line_offset: float, gauge_depth: float, grid_step: float,
-                  max_rail_slope: float) -> _Side:
-    ws = _wheel_sampled(wheel, grid_step)
+                  max_rail_slope: float, smoothing_wavelength: float) -> _Side:
+    ws = _wheel_sampled(wheel, grid_step, smoothing_wavelength)
     ry, rz = _rail_drawn_points(rail)
-    rs = _rail_sampled(ry, rz, grid_step, max_rail_slope)
+    rs = _rail_sampled(ry, rz, grid_step, max_rail_slope, smoothing_wavelength)
     br, qtop = _rail_placement(ry, rz, inclination, gauge, gauge_depth, rs)
     th = math.atan(inclination)
     prm = np.zeros(_k.N_PRM)
@@ -267,7 +279,7 @@ class _Setup:
 def _setup(wheel: Any, rail: Any, *, gauge: float, flange_back_distance: float, inclination: float,
            penetration_threshold: float, wheel_radius: float, method: str, prominence: float | None,
            grid_step: float, taping_line_offset: float, gauge_depth: float, max_rail_slope: float,
-           wheel_right: Any, rail_right: Any) -> _Setup:
+           wheel_right: Any, rail_right: Any, smoothing_wavelength: float = 0.0) -> _Setup:
     gauge = _check_positive("gauge", gauge, 0.5, 2.0)
     flange_back_distance = _check_positive("flange_back_distance", flange_back_distance, 0.4, gauge)
     inclination = _check_positive("inclination", inclination, 0.0, 0.2, "(slope)")
@@ -276,6 +288,7 @@ def _setup(wheel: Any, rail: Any, *, gauge: float, flange_back_distance: float, 
     grid_step = _check_positive("grid_step", grid_step, 1e-6, 1e-3)
     taping_line_offset = _check_positive("taping_line_offset", taping_line_offset, 0.0, 0.2)
     gauge_depth = _check_positive("gauge_depth", gauge_depth, 0.0, 0.05)
+    smoothing_wavelength = _check_positive("smoothing_wavelength", smoothing_wavelength, 0.0, 0.02)
     if method not in ("normal", "vertical"):
         raise ContactGeometryError(f"method = {method!r}: expected 'normal' (distance along the wheel's surface "
                                    "normal) or 'vertical' (vertical gap)")
@@ -284,7 +297,7 @@ def _setup(wheel: Any, rail: Any, *, gauge: float, flange_back_distance: float, 
     prominence = _check_positive("prominence", prominence, 0.0, 5e-3)
     kw = dict(gauge=gauge, flange_back_distance=flange_back_distance, inclination=inclination,
               wheel_radius=wheel_radius, taping_line_offset=taping_line_offset, gauge_depth=gauge_depth,
-              grid_step=grid_step, max_rail_slope=max_rail_slope)
+              grid_step=grid_step, max_rail_slope=max_rail_slope, smoothing_wavelength=smoothing_wavelength)
     left = _prepare_side(wheel, rail, **kw)
     right = _prepare_side(wheel if wheel_right is None else wheel_right,
                           rail if rail_right is None else rail_right, **kw)
@@ -331,7 +344,7 @@ def contact_table(wheel: Any, rail: Any, *, gauge: float = 1.435, flange_back_di
                   penetration_threshold: float = 1e-4, wheel_radius: float = 0.46, method: str = "normal",
                   prominence: float | None = None, grid_step: float = 1e-4, taping_line_offset: float = 0.070,
                   gauge_depth: float = 0.014, max_rail_slope: float = 11.4, wheel_right: Any = None,
-                  rail_right: Any = None) -> pd.DataFrame:
+                  rail_right: Any = None, smoothing_wavelength: float = 0.0) -> pd.DataFrame:
     """Rigid contact table of a wheelset on straight track: one row per (shift, side, patch).
 
     Parameters: ``wheel`` and ``rail`` are wearlib Profiles (SI, profile coordinates; a rail stored inclined
@@ -343,7 +356,9 @@ def contact_table(wheel: Any, rail: Any, *, gauge: float = 1.435, flange_back_di
     wheel's surface normal, the default; "vertical": vertical gap, kept for comparison), ``prominence`` (m, the
     hump that separates two minima into two patches; default 0.1 * threshold), ``grid_step`` (m, sampling of
     both profiles), ``max_rail_slope`` (the rail head is used up to this |dz/dy|, 11.4 = 85 deg),
-    ``wheel_right``/``rail_right`` (other profiles for the right side; default the same as the left).
+    ``wheel_right``/``rail_right`` (other profiles for the right side; default the same as the left),
+    ``smoothing_wavelength`` (m; 0: the profiles are interpolated; > 0: a smoothing spline that halves waves of
+    this length, for measured profiles whose noise would otherwise reach the curvatures, e.g. 0.002).
 
     Columns: ``shift``, ``side`` ("left"/"right"), ``patch`` (0, 1, ... field side first), ``y_wheel``,
     ``z_wheel``, ``y_rail``, ``z_rail`` (profile coordinates, rail as drawn), ``y_contact``, ``z_contact``
@@ -361,7 +376,7 @@ def contact_table(wheel: Any, rail: Any, *, gauge: float = 1.435, flange_back_di
                    penetration_threshold=penetration_threshold, wheel_radius=wheel_radius, method=method,
                    prominence=prominence, grid_step=grid_step, taping_line_offset=taping_line_offset,
                    gauge_depth=gauge_depth, max_rail_slope=max_rail_slope, wheel_right=wheel_right,
-                   rail_right=rail_right)
+                   rail_right=rail_right, smoothing_wavelength=smoothing_wavelength)
     s = _check_shifts(shifts)
     out, counts, roll, dz = _run(setup, s)
     return _to_frame(s, out, counts, roll, dz, setup.params)
@@ -608,7 +623,7 @@ def gap_function(wheel: Any, rail: Any, *, shift: float = 0.0, side: str = "left
     """
     kw = dict(gauge=1.435, flange_back_distance=1.360, inclination=1 / 40, penetration_threshold=1e-4,
               wheel_radius=0.46, prominence=None, grid_step=1e-4, taping_line_offset=0.070, gauge_depth=0.014,
-              max_rail_slope=11.4, wheel_right=None, rail_right=None)
+              max_rail_slope=11.4, wheel_right=None, rail_right=None, smoothing_wavelength=0.0)
     unknown = set(geometry) - set(kw)
     if unknown:
         raise ContactGeometryError(f"gap_function: unknown arguments {sorted(unknown)}")
