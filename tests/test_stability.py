@@ -114,16 +114,15 @@ def test_peak_to_mean():
     assert wear_peak_to_mean(np.zeros(5)) is None
 
 
-_TABLE_COLUMNS = ("shift", "side", "patch", "y_wheel", "z_wheel", "y_rail", "z_rail", "y_contact", "z_contact",
-                  "delta", "r", "roll", "dz", "kx_wheel", "ky_wheel", "kx_rail", "ky_rail", "A", "B", "gap")
-
-
 def synthetic_table(shifts, y_wheel_left, gamma=0.2, r0=0.46):
     """A contact table of a conical wheelset (conicity gamma), with the left contact point given."""
+    from wearlib.contact.geometry import TABLE_COLUMNS
+
     rows = []
     for u, yl in zip(shifts, y_wheel_left):
         for side, sign, yw in (("left", 1.0, yl), ("right", -1.0, u)):
-            row = dict.fromkeys(_TABLE_COLUMNS, 0.0)
+            row = dict.fromkeys(TABLE_COLUMNS, 0.0)
+            row["conformal"] = False
             row.update(shift=float(u), side=side, patch=0, y_wheel=float(yw), r=r0 + sign * gamma * u,
                        y_contact=sign * 0.75)
             rows.append(row)

@@ -91,6 +91,11 @@ def plot_wear_distribution(ax: Axes, grid: np.ndarray, depth: Mapping[str, Any],
     if not found:
         ax.text(0.5, 0.5, f"no wheels of wheelset {wheelset} in the wear table", transform=ax.transAxes,
                 ha="center", va="center")
+    worn = [np.asarray(depth[f"ws{wheelset}_{side}"], dtype=float) > 0 for side in ("left", "right")
+            if f"ws{wheelset}_{side}" in depth]
+    if worn and np.any(np.logical_or.reduce(worn)):
+        idx = np.flatnonzero(np.logical_or.reduce(worn))
+        ax.set_xlim((grid[idx[0]] - 0.008) * MM, (grid[idx[-1]] + 0.008) * MM)  # the worn width + 8 mm
     ax.set_xlabel("y (mm)")
     ax.set_ylabel("mission wear depth (um)")
     ax.set_title(f"wear distribution, wheelset {wheelset}")
