@@ -185,6 +185,24 @@ def prepare(vehicle: Vehicle, track, wheel, rail, contact: Any = None, *, nadal_
                     nadal=nad)
 
 
+RK4_STEP_LIMIT = 2.0  # allowed |lambda_max| dt (RK4's real-axis stability limit is 2.785)
+
+
+def stiffest_eigenvalue_of(prep: Prepared, track) -> tuple[float, float]:
+    """(|lambda|_max of the linearised model on straight track at the track's lowest speed, that speed)."""
+    from dataclasses import replace
+
+    from wearlib.track import straight
+    from wearlib.vehicle.analysis import jacobian
+
+    v_min = float(np.min(track.speed))
+    if not v_min > 0.0:
+        raise ValueError("simulate: the track speed must be > 0 everywhere (creepages are slip / V)")
+    p = replace(prep, track=m.track_model_arrays(straight(200.0, v_min)))
+    lam = float(np.max(np.abs(np.linalg.eigvals(jacobian(p, v_min)))))
+    return lam, v_min
+
+
 STATE_NAMES = ([f"ws{i + 1}_{n}" for i in range(4) for n in ("y", "yaw")]
                + [f"bogie{j + 1}_{n}" for j in range(2) for n in ("y", "yaw", "roll")]
                + ["carbody_y", "carbody_yaw", "carbody_roll"])
@@ -223,6 +241,12 @@ def simulate(vehicle: Vehicle, track, wheel, rail, *, contact: Any = None, outpu
         raise ValueError(f"simulate: start/end = {s_start}, {s_end} m must lie within the track "
                          f"{track.start} ... {track.end} m")
     prep = prepare(vehicle, track, wheel, rail, contact, nadal_distance=nadal_distance)
+    lam, v_min = stiffest_eigenvalue_of(prep, track)
+    if lam * dt > RK4_STEP_LIMIT:
+        raise ValueError(f"simulate: dt = {dt:g} s is too large for explicit RK4: the stiffest eigenvalue of the "
+                         f"linearised model at the lowest speed {v_min:.1f} m/s is {lam:.0f} 1/s, so |lambda| dt = "
+                         f"{lam * dt:.2f} > {RK4_STEP_LIMIT} (RK4 is stable up to 2.78 on the real axis; the "
+                         f"margin covers flange patches); use dt <= {RK4_STEP_LIMIT / lam:.2e} s")
     duration = float(track.time_at(s_end) - track.time_at(s_start))
     n_steps = int(math.floor(duration / dt + 1e-9))
     n_samples = n_steps // n_sub + 1
@@ -251,7 +275,7 @@ def simulate(vehicle: Vehicle, track, wheel, rail, *, contact: Any = None, outpu
     contacts = _contacts_frame(out_t, out_x, out_d, prep, track, t_out)
     validate_contacts(contacts, "simulate")
     states = _states_frame(out_t, out_x, out_w, prep, track, vehicle)
-    info = {"dt_s": dt, "output_rate_hz": float(output_rate_hz), "n_steps": n_steps, "wall_s": wall,
+    info = {"dt_s": dt, "stiffest_eigenvalue_1ps": lam, "rk4_stability_margin": 2.785 / (lam * dt), "output_rate_hz": float(output_rate_hz), "n_steps": n_steps, "wall_s": wall,
             "simulated_s": n_steps * dt, "nadal_limit": prep.nadal, "flange_angle_rad": prep.flange_angle}
     return SimulationResult(contacts=contacts, states=states, info=info)
 

@@ -1,0 +1,46 @@
+"""Benchmark: the full 20 km reference mission with the default vehicle (target: >= 10 x faster than real time).
+
+Prints the wall time of the numba run (and of the whole call, with table preparation), the real-time factor,
+the step size and the sampling rate, and the linear critical speed of the default vehicle on straight track
+(target: > 1.1 x 120 km/h).
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def main() -> None:
+    from wearlib.contact.geometry import contact_table
+    from wearlib.profiles import s1002, uic60
+    from wearlib.track import reference_track
+    from wearlib.vehicle import load_vehicle, simulate
+    from wearlib.vehicle.analysis import linear_critical_speed
+
+    vehicle = load_vehicle(ROOT / "config" / "vehicles" / "aln663.yaml")
+    wheel, rail = s1002(), uic60()
+    table = contact_table(wheel, rail, wheel_radius=vehicle.wheel_radius)
+    track = reference_track()
+    rate = 100.0
+    # warm-up (numba compilation or cache load) on a short piece of the same track
+    simulate(vehicle, track, wheel, rail, contact=table, output_rate_hz=rate, end=track.start + 50.0)
+    t0 = time.perf_counter()
+    res = simulate(vehicle, track, wheel, rail, contact=table, output_rate_hz=rate)
+    wall = time.perf_counter() - t0
+    sim = res.info["simulated_s"]
+    print(f"reference mission: {track.length / 1000:.1f} km, {sim:.0f} s of running, dt = {res.info['dt_s'] * 1e3:.3f} ms, "
+          f"output {rate:.0f} Hz, {len(res.contacts)} contact rows")
+    print(f"  numba run: {res.info['wall_s']:.1f} s wall -> {sim / res.info['wall_s']:.1f} x real time "
+          f"(target >= 10 x, i.e. <= {sim / 10:.0f} s)")
+    print(f"  whole simulate() call: {wall:.1f} s wall -> {sim / wall:.1f} x real time")
+    t0 = time.perf_counter()
+    vc = linear_critical_speed(vehicle, wheel, rail, contact=table)
+    print(f"linear critical speed (eigenvalues of the linearised model, straight track): {vc * 3.6:.1f} km/h "
+          f"(target > {1.1 * 120:.0f} km/h; {time.perf_counter() - t0:.1f} s)")
+
+
+if __name__ == "__main__":
+    main()

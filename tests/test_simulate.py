@@ -1,0 +1,199 @@
+"""Physics checks of the vehicle simulation (issue 5): stability, steady curving, lateral balance, step and
+sampling convergence, mirror symmetry, failure handling, outputs. Tracks are short to keep the suite fast."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from wearlib.contact.geometry import contact_table
+from wearlib.contacts import CONTACT_COLUMNS, validate_contacts
+from wearlib.profiles import s1002, uic60
+from wearlib.track import constant_curve, straight
+from wearlib.vehicle import SimulationError, load_vehicle, read_contacts, simulate, write_simulation
+from wearlib.vehicle.analysis import linear_critical_speed
+
+ROOT = Path(__file__).resolve().parents[1]
+G = 9.81
+FLANGE_DELTA = 0.35  # rad (20 deg): contact on the flange root or face; the S1002 tread stays below 0.2 rad
+
+
+@pytest.fixture(scope="module")
+def setup():
+    vehicle = load_vehicle(ROOT / "config" / "vehicles" / "aln663.yaml")
+    wheel, rail = s1002(), uic60()
+    table = contact_table(wheel, rail, wheel_radius=vehicle.wheel_radius)
+    return vehicle, wheel, rail, table
+
+
+def _curve(radius: float, direction: str = "left"):
+    return constant_curve(radius, 120.0, run_in=10.0, transition=60.0, direction=direction)
+
+
+def _run(setup, track, **kw):
+    vehicle, wheel, rail, table = setup
+    return simulate(vehicle, track, wheel, rail, contact=table, **kw)
+
+
+def _steady(res, fraction: float = 0.35):
+    """The last ``fraction`` of the run (whole vehicle on the circular arc, transients decayed)."""
+    t_end = res.states["t"].iloc[-1]
+    t0 = t_end * (1.0 - fraction)
+    return res.contacts[res.contacts["t"] >= t0], res.states[res.states["t"] >= t0]
+
+
+def _flange(c: pd.DataFrame) -> pd.Series:
+    return c["delta"] > FLANGE_DELTA
+
+
+@pytest.fixture(scope="module")
+def r300(setup):
+    return _run(setup, _curve(300.0), output_rate_hz=100.0)
+
+
+# ------------------------------------------------------------------------------------------ straight track
+def test_straight_120_kmh_decays(setup):
+    res = _run(setup, straight(250.0, 120 / 3.6), output_rate_hz=100.0, initial_lateral=0.002)
+    st, c = res.states, res.contacts
+    late = st["t"] > 4.0
+    for i in range(1, 5):
+        assert np.max(np.abs(st.loc[late, f"ws{i}_y"])) < 2e-4  # from 2 mm to < 0.2 mm: the motion decays
+    assert not _flange(c[c["t"] > 1.0]).any()
+
+
+def test_linear_critical_speed_exceeds_132_kmh(setup):
+    vehicle, wheel, rail, table = setup
+    assert linear_critical_speed(vehicle, wheel, rail, contact=table, v_max=60.0) > 1.1 * 120 / 3.6
+
+
+def test_soft_bogie_hunts_at_120_kmh(setup):
+    """The same check fails for a vehicle without yaw dampers and with soft axle guidance (its linear
+    critical speed is about 90 km/h): the 2 mm offset grows into hunting."""
+    vehicle, wheel, rail, table = setup
+    soft = vehicle.replace(primary_kx=1.0e6, yaw_damping=0.0)
+    assert linear_critical_speed(soft, wheel, rail, contact=table, v_max=60.0) < 120 / 3.6
+    try:
+        res = simulate(soft, straight(250.0, 120 / 3.6), wheel, rail, contact=table, initial_lateral=0.002)
+    except SimulationError:
+        return  # hunting ended in a flange climb: also not stable
+    late = res.states["t"] > 4.0
+    assert np.max(np.abs(res.states.loc[late, "ws1_y"])) > 2e-3
+
+
+# ----------------------------------------------------------------------------------------- steady curving
+def test_r300_leading_wheelset_flanges_trailing_does_not(r300):
+    c, st = _steady(r300)
+    lead_outer = c[(c["wheelset"] == 1) & (c["side"] == "right")]
+    assert _flange(lead_outer).all()
+    for ws in (1, 3):  # leading wheelset of each bogie: positive angle of attack of a few mrad
+        aoa = st[f"ws{ws}_aoa"].mean()
+        assert 2e-3 < aoa < 15e-3, aoa
+    for ws in (2, 4):  # trailing wheelset of each bogie
+        assert not _flange(c[c["wheelset"] == ws]).any()
+
+
+def test_r300_quasi_static_lateral_balance(r300):
+    track = _curve(300.0)
+    _, st = _steady(r300)
+    vehicle = load_vehicle(ROOT / "config" / "vehicles" / "aln663.yaml")
+    k, h, v = track.at(track.end)
+    total = sum(st[f"ws{i}_rail_Fy"].mean() for i in range(1, 5))
+    s0 = track.rail_distance
+    expected = vehicle.total_mass * (v**2 * abs(k) - G * h / s0)  # issue 5
+    assert total == pytest.approx(expected, rel=0.02)
+    phi_t = np.arcsin(h / s0)  # exact in the canted frame: V^2 / R cos(phi_t) - g sin(phi_t)
+    assert total == pytest.approx(vehicle.total_mass * (v**2 * abs(k) * np.cos(phi_t) - G * np.sin(phi_t)),
+                                  rel=0.005)
+
+
+def test_r2000_no_flange_contact(setup):
+    res = _run(setup, _curve(2000.0), output_rate_hz=50.0)
+    assert not _flange(res.contacts).any()
+
+
+def _averages(res) -> pd.DataFrame:
+    c, _ = _steady(res)
+    c = c.assign(wN=c["N"])
+    g = c.groupby(["wheelset", "side"])
+    out = pd.DataFrame({"N": g["N"].mean()})
+    for q in ("xi", "eta", "phi", "y_wheel"):
+        out[q] = g.apply(lambda d, q=q: float(np.sum(d[q] * d["N"]) / np.sum(d["N"])), include_groups=False)
+    return out
+
+
+def _relative_change(a: pd.DataFrame, b: pd.DataFrame) -> pd.DataFrame:
+    """|a - b| relative to |b|, or to 5 % of the largest |b| of that quantity where b is close to zero."""
+    scale = b.abs().clip(lower=0.05 * b.abs().max(), axis=1)
+    return (a - b).abs() / scale
+
+
+def test_step_halving_changes_curve_averages_below_1_percent(setup, r300):
+    half = _run(setup, _curve(300.0), output_rate_hz=100.0, dt=2.5e-4)
+    assert r300.info["dt_s"] == pytest.approx(5e-4)
+    rel = _relative_change(_averages(r300), _averages(half))
+    assert rel.to_numpy().max() < 0.01, rel
+
+
+def test_mirrored_curve_gives_mirrored_results(setup, r300):
+    right = _run(setup, _curve(300.0, "right"), output_rate_hz=100.0)
+    a = _averages(r300).reset_index()
+    b = _averages(right).reset_index()
+    b["side"] = b["side"].map({"left": "right", "right": "left"})
+    a = a.set_index(["wheelset", "side"]).sort_index()
+    b = b.set_index(["wheelset", "side"]).sort_index()
+    # the left and right halves of the contact table agree to ~1e-8 m, hence a tolerance of 1e-4 of the range
+    assert np.all(np.abs(a.to_numpy() - b.to_numpy()) <= 1e-4 * np.abs(a.to_numpy()).max(axis=0))
+    for col in ("ws1_y", "ws1_yaw", "bogie1_y", "carbody_y", "carbody_roll"):
+        x, y = r300.states[col].to_numpy(), right.states[col].to_numpy()
+        assert np.max(np.abs(x + y)) <= 1e-4 * np.max(np.abs(x))
+        assert np.max(np.abs(x)) > 1e-4  # the curve does move the bodies
+
+
+def test_sampling_rate_converges_the_wear_integral(setup, r300):
+    fine = _run(setup, _curve(300.0), output_rate_hz=200.0)
+
+    def wear_measure(c):  # sum of N times slip distance (V dt |creepage|)
+        return float(np.sum(c["N"] * c["V"] * c["dt"] * np.hypot(c["xi"], c["eta"])))
+
+    w1, w2 = wear_measure(r300.contacts), wear_measure(fine.contacts)
+    assert w1 > 0
+    assert abs(w1 - w2) / w2 < 0.01
+
+
+# ---------------------------------------------------------------------------------------- failures, output
+def test_derailment_stops_with_time_position_and_wheel(setup):
+    track = constant_curve(150.0, 150.0, speed=120 / 3.6, cant=0.0, run_in=10.0, transition=40.0)
+    with pytest.raises(SimulationError, match=r"t = .* s, s = .* m, wheelset \d") as exc:
+        _run(setup, track)
+    assert exc.value.wheelset in (1, 2, 3, 4) and exc.value.s > 0.0
+
+
+def test_too_large_step_is_refused(setup):
+    """RK4 with |lambda_max| dt beyond its stability limit would chatter (bounded by creep saturation, so not
+    always NaN): refused before the run, naming the eigenvalue."""
+    with pytest.raises(ValueError, match="stiffest eigenvalue"):
+        _run(setup, straight(60.0, 20.0), output_rate_hz=50.0, dt=5e-3, initial_lateral=0.002)
+
+
+def test_outputs_follow_the_contacts_schema_and_round_trip(setup, r300, tmp_path):
+    c = r300.contacts
+    assert list(c.columns) == list(CONTACT_COLUMNS)
+    validate_contacts(c, "test")
+    assert np.isfinite(c.select_dtypes("number").to_numpy()).all()
+    assert set(c["wheelset"]) == {1, 2, 3, 4} and set(c["side"]) == {"left", "right"}
+    assert np.allclose(c["dt"], 0.01)
+    write_simulation(r300, tmp_path / "contacts.parquet", tmp_path / "states.parquet")
+    back = read_contacts(tmp_path / "contacts.parquet")
+    assert len(back) == len(c) and np.allclose(back["N"], c["N"])
+    states = pd.read_parquet(tmp_path / "states.parquet")
+    assert {"t", "s", "ws1_y", "ws1_aoa", "carbody_roll"} <= set(states.columns)
+
+
+def test_bad_arguments(setup):
+    with pytest.raises(ValueError, match="output_rate_hz"):
+        _run(setup, straight(50.0, 20.0), output_rate_hz=0.0)
+    with pytest.raises(ValueError, match="divide"):
+        _run(setup, straight(50.0, 20.0), output_rate_hz=100.0, dt=3e-4)

@@ -1,0 +1,121 @@
+"""Vehicle parameter files (wearlib.vehicle.parameters) and the suspension assembly (wearlib.vehicle.model)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from wearlib.vehicle import Vehicle, VehicleError, load_vehicle
+from wearlib.vehicle import model as m
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT = ROOT / "config" / "vehicles" / "aln663.yaml"
+
+
+def test_default_vehicle_is_the_aln663_like_railcar():
+    v = load_vehicle(DEFAULT)
+    assert isinstance(v, Vehicle)
+    assert v.total_mass == pytest.approx(40_000.0, rel=0.05)  # issue 5: about 40 t
+    assert v.wheel_radius == pytest.approx(0.455)
+    assert v.bogie_wheelbase == pytest.approx(2.45)
+    assert v.bogie_pivot_distance == pytest.approx(16.5)
+    x = v.wheelset_positions
+    assert x[0] - x[1] == pytest.approx(2.45) and x[0] - x[3] == pytest.approx(16.5 + 2.45)
+    assert v.static_wheel_load == pytest.approx(49_050.0, rel=1e-6)
+
+
+def _write(tmp_path, doc) -> Path:
+    p = tmp_path / "v.yaml"
+    p.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    return p
+
+
+@pytest.fixture()
+def doc():
+    return yaml.safe_load(DEFAULT.read_text(encoding="utf-8"))
+
+
+def test_missing_key_named(tmp_path, doc):
+    del doc["primary"]["lateral_stiffness_N_per_m"]
+    with pytest.raises(VehicleError, match=r"primary\.lateral_stiffness_N_per_m is missing"):
+        load_vehicle(_write(tmp_path, doc))
+
+
+def test_unknown_key_and_section(tmp_path, doc):
+    doc["bogie"]["mass_t"] = 2.6
+    with pytest.raises(VehicleError, match=r"bogie: unknown key\(s\) \['mass_t'\]"):
+        load_vehicle(_write(tmp_path, doc))
+    doc["bogie"].pop("mass_t")
+    doc["tyres"] = {}
+    with pytest.raises(VehicleError, match="unknown section"):
+        load_vehicle(_write(tmp_path, doc))
+
+
+@pytest.mark.parametrize(("section", "key", "value", "text"), [
+    ("carbody", "mass_kg", -1.0, "expected a value > 0"),
+    ("primary", "lateral_damping_Ns_per_m", -5.0, "expected a value >= 0"),
+    ("wheelset", "mass_kg", "heavy", "expected a number"),
+    ("geometry", "wheel_radius_m", 4.55, "0.3 ... 0.7 m"),
+    ("contact", "poisson_ratio", 0.6, "0 < nu < 0.5"),
+])
+def test_bad_values_named(tmp_path, doc, section, key, value, text):
+    doc[section][key] = value
+    with pytest.raises(VehicleError, match=text):
+        load_vehicle(_write(tmp_path, doc))
+
+
+def test_bump_stop_characteristic_checked(tmp_path, doc):
+    doc["bump_stop"]["force_N"] = doc["bump_stop"]["force_N"][:-1]
+    with pytest.raises(VehicleError, match="same length"):
+        load_vehicle(_write(tmp_path, doc))
+
+
+def test_missing_file():
+    with pytest.raises(VehicleError, match="not found"):
+        load_vehicle(ROOT / "no-such-vehicle.yaml")
+
+
+def test_suspension_assembly_is_symmetric_and_stiff_where_expected():
+    """K = J^T diag(k) J of the suspension: symmetric positive semi-definite, and its yaw entries equal the
+    textbook values (primary yaw stiffness 2 kx b^2 per wheelset, Iwnicki 2006 ch. 7)."""
+    v = load_vehicle(DEFAULT)
+    a = m.build_model(v, nadal_limit=1.3, flange_climb_y=-0.042)
+    K = a.J.T @ np.diag(a.ke) @ a.J
+    assert np.allclose(K, K.T)
+    assert np.min(np.linalg.eigvalsh(K)) > -1e-6 * np.max(np.abs(K))
+    assert K[1, 1] == pytest.approx(2 * v.primary_kx * v.primary_semi_spacing**2)
+    assert K[0, 0] == pytest.approx(2 * v.primary_ky)
+    # carbody lateral: both bogies' secondary lateral springs (2 per bogie)
+    assert K[14, 14] == pytest.approx(4 * v.secondary_ky)
+
+
+def test_track_offsets_are_exact_on_a_circle():
+    """Centreline versine and heading between two points of a circular curve: Y = d^2 / (2 R), theta = d / R."""
+    from wearlib.track import Track
+
+    R = 300.0
+    tr = m.track_model_arrays(Track([0.0, 50.0, 400.0], [0.0, 1 / R, 1 / R], [0.0, 0.1, 0.1], [20.0] * 3))
+    Y, th, dY, dth = m.curve_offsets_nb(tr, 200.0, 208.25, 1.5)
+    assert Y == pytest.approx(8.25**2 / (2 * R), rel=1e-9)
+    assert th == pytest.approx(8.25 / R, rel=1e-12)
+    assert dY == pytest.approx(0.0, abs=1e-12) and dth == pytest.approx(0.0, abs=1e-15)
+    k, _, phi_t, _, v2, _, _, _ = m.track_eval_nb(tr, 300.0, 1.5)
+    assert phi_t == pytest.approx(-np.arcsin(0.1 / 1.5))  # left curve: outer (right) rail up, roll < 0
+    assert v2 == pytest.approx(400.0)
+
+
+def test_hertz_table_matches_exact_hertz():
+    from wearlib.contact.hertz import hertz_nb, hertz_stiffness_nb
+
+    ht = m.hertz_table()
+    estar = 210e9 / (2 * (1 - 0.28**2))
+    for A, B in [(1.1, 0.2), (0.5, 7.0), (2.2, 2.0), (1.0, 45.0)]:
+        a_h, b_h, k_h = m.hertz_eval_nb(ht, A, B)
+        N = 5e4
+        a, b, _ = hertz_nb(A, B, N, estar)
+        s = (N / (estar * (A + B))) ** (1 / 3)
+        assert a_h * s == pytest.approx(a, rel=2e-4) and b_h * s == pytest.approx(b, rel=2e-4)
+        assert k_h * estar / np.sqrt(A + B) == pytest.approx(hertz_stiffness_nb(A, B, estar), rel=2e-4)

@@ -1,0 +1,88 @@
+"""Linear analysis of the vehicle model: eigenvalues on straight track, the linear critical speed, and the
+stiffest eigenvalue that bounds the explicit RK4 step.
+
+The model is linearised about the centred running state by central finite differences of the full nonlinear
+right-hand side (model.rhs_nb). Because the S1002/UIC60 pair is nearly conformal around the centred position
+(reference/geometry.md), the perturbation of the lateral positions is a finite ``amplitude`` (default 0.5 mm):
+a secant linearisation in the spirit of the equivalent conicity, rather than the ill-conditioned derivative at
+u = 0.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wearlib.vehicle import model as m
+from wearlib.vehicle.parameters import Vehicle
+
+__all__ = ["jacobian", "eigenvalues", "linear_critical_speed", "stiffest_eigenvalue"]
+
+_LATERAL = [2 * i for i in range(4)] + [8, 11, 14]
+
+
+def jacobian(prep, V: float, amplitude: float = 5e-4) -> np.ndarray:
+    """Jacobian (38 x 38, the state without s) of the right-hand side at the centred state at speed V."""
+    n = m.N_STATE - 1
+    x = np.zeros(m.N_STATE)
+    x[m.I_S] = 0.5 * (prep.track[0, 0] + prep.track[-1, 0])
+    fr = np.zeros((4, 2, 2))
+    h = np.full(n, 1e-6)
+    h[_LATERAL] = amplitude
+    h[[2 * i + 1 for i in range(4)] + [9, 12, 15]] = amplitude / 1.0  # yaw angles (rad) of the same order
+    h[m.N_Q:2 * m.N_Q] = amplitude * V / 10.0
+    h[m.I_OMEGA:m.I_OMEGA + 4] = 1e-3
+    out = np.zeros((n, n))
+    args = prep.args()
+    for k in range(n):
+        xp = x.copy()
+        xp[k] += h[k]
+        xm = x.copy()
+        xm[k] -= h[k]
+        fp = m.rhs_once_nb(xp, *args, fr)[0]
+        fm = m.rhs_once_nb(xm, *args, fr)[0]
+        out[:, k] = (fp[:n] - fm[:n]) / (2.0 * h[k])
+    return out
+
+
+def _prep_straight(vehicle: Vehicle, wheel, rail, contact, V: float):
+    from wearlib.track import straight
+    from wearlib.vehicle.simulate import prepare
+
+    return prepare(vehicle, straight(200.0, V), wheel, rail, contact)
+
+
+def eigenvalues(vehicle: Vehicle, wheel, rail, V: float, *, contact=None, amplitude: float = 5e-4) -> np.ndarray:
+    """Eigenvalues (1/s) of the linearised model on straight track at speed V (m/s)."""
+    return np.linalg.eigvals(jacobian(_prep_straight(vehicle, wheel, rail, contact, V), V, amplitude))
+
+
+def _max_real(vehicle, wheel, rail, V, contact, amplitude) -> float:
+    ev = eigenvalues(vehicle, wheel, rail, V, contact=contact, amplitude=amplitude)
+    osc = ev[np.abs(ev.imag) > 1e-3]  # hunting is an oscillatory mode; the drift modes are real and ~0
+    return float(np.max(osc.real)) if osc.size else float(np.max(ev.real))
+
+
+def linear_critical_speed(vehicle: Vehicle, wheel, rail, *, contact=None, v_min: float = 10.0,
+                          v_max: float = 120.0, amplitude: float = 5e-4, tol: float = 0.1) -> float:
+    """Lowest speed (m/s) at which an oscillatory mode of the linearised model becomes unstable (bisection
+    between v_min and v_max after a scan); v_max if none does."""
+    speeds = np.linspace(v_min, v_max, 23)
+    prev = None
+    for V in speeds:
+        g = _max_real(vehicle, wheel, rail, V, contact, amplitude)
+        if g > 0.0:
+            lo, hi = (speeds[0] if prev is None else prev), V
+            while hi - lo > tol:
+                mid = 0.5 * (lo + hi)
+                if _max_real(vehicle, wheel, rail, mid, contact, amplitude) > 0.0:
+                    hi = mid
+                else:
+                    lo = mid
+            return 0.5 * (lo + hi)
+        prev = V
+    return float(v_max)
+
+
+def stiffest_eigenvalue(vehicle: Vehicle, wheel, rail, V: float, *, contact=None) -> float:
+    """Largest |lambda| (1/s) of the linearised model at speed V: RK4 is stable for |lambda| dt < ~2.8."""
+    return float(np.max(np.abs(eigenvalues(vehicle, wheel, rail, V, contact=contact))))
