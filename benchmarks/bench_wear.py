@@ -11,6 +11,7 @@ Usage: ``python benchmarks/bench_wear.py [n_samples]``.
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 
@@ -28,21 +29,30 @@ def main(argv: list[str] | None = None) -> int:
     argv = sys.argv if argv is None else argv
     n = int(argv[1]) if len(argv) > 1 else 1_000_000
     numba.set_num_threads(1)
-    from wearlib.wear import compute_wear
+    from wearlib.wear import compute_wear, wear_config
+    from wearlib.wear.archard import prepare_inputs, run_kernel
     from wearlib.wear.synthetic import random_contacts
 
     wheel_y = np.linspace(-0.07, 0.06, 131)
     contacts = random_contacts(n, seed=0)
     for strategy in ("global", "local-three"):  # warm-up: compile / load the cache
         compute_wear(contacts.iloc[:200], strategy, wheel_y)
+    cfg = wear_config(None)
+    inputs = prepare_inputs(contacts, wheel_y, cfg)
     rates = {}
     for strategy, target in (("global", 2_000_000), ("local-three", 100_000)):
-        _, wall, cpu = _timed(lambda s=strategy: compute_wear(contacts, s, wheel_y))
-        rates[strategy] = (n / wall, n / cpu)
-        print(f"{strategy:12s} {n:,d} samples: wall {wall:7.3f} s = {n / wall:12,.0f} samples/s; "
-              f"cpu {cpu:7.3f} s = {n / cpu:12,.0f} samples/s (target >= {target:,d}/s, one thread)")  # fmt: skip
-    print(f"local-three / global time ratio: wall {rates['global'][0] / rates['local-three'][0]:.1f}, "
-          f"cpu {rates['global'][1] / rates['local-three'][1]:.1f} (seed paper's MATLAB: about 5)")
+        for what, fn in (("compute_wear", lambda s=strategy: compute_wear(contacts, s, wheel_y, cfg)),
+                         ("kernel only", lambda s=strategy: run_kernel(s, inputs, cfg))):  # fmt: skip
+            _, wall, cpu = _timed(fn)
+            rates[strategy, what] = (n / wall, n / cpu)
+            print(f"{strategy:12s} {what:12s} {n:,d} samples: wall {wall:7.3f} s = {n / wall:11,.0f}/s; "
+                  f"cpu {cpu:7.3f} s = {n / cpu:11,.0f}/s (target >= {target:,d}/s, one thread)")  # fmt: skip
+    for what in ("compute_wear", "kernel only"):
+        g, loc = rates["global", what], rates["local-three", what]
+        print(f"local-three / global time ratio ({what}): wall {g[0] / loc[0]:.1f}, cpu {g[1] / loc[1]:.1f} "
+              f"(seed paper's MATLAB: about 5)")
+    print(f"validation + grouping (prepare_inputs) is included in compute_wear only; machine load: "
+          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     return 0
 
 

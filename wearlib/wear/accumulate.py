@@ -23,6 +23,7 @@ __all__ = [
     "semi_ellipse_depth",
     "deposit_semi_ellipse_nb",
     "deposit_uniform_nb",
+    "deposit_strips_nb",
 ]
 
 
@@ -126,3 +127,45 @@ def deposit_uniform_nb(
             overlap = right - left
             out_1[k] += s1 * overlap
             out_2[k] += s2 * overlap
+
+
+@njit(cache=True)
+def deposit_strips_nb(
+    y0: float, h: float, y_start: float, width: float, amounts: np.ndarray, scale_1: float, scale_2: float,
+    out_1: np.ndarray, out_2: np.ndarray,
+) -> None:  # fmt: skip
+    """Add contiguous strips of equal ``width`` starting at ``y_start`` (strip j uniform over
+    [y_start + j width, y_start + (j + 1) width], integral ``amounts[j] * scale_*``) to two grids.
+
+    One merge pass over the strip and bin edges (same result as ``deposit_uniform_nb`` strip by strip).
+    """
+    n = out_1.shape[0]
+    ns = amounts.shape[0]
+    k = int(math.floor((y_start - y0) / h + 0.5))
+    bin_end = y0 + (k + 0.5) * h
+    pos = y_start
+    j = 0
+    strip_end = y_start + width
+    inv = 1.0 / (width * h)
+    dens_1 = amounts[0] * scale_1 * inv
+    dens_2 = amounts[0] * scale_2 * inv
+    while j < ns:
+        if strip_end <= bin_end:
+            seg = strip_end - pos
+            if 0 <= k < n:
+                out_1[k] += dens_1 * seg
+                out_2[k] += dens_2 * seg
+            pos = strip_end
+            j += 1
+            if j < ns:
+                strip_end = y_start + (j + 1) * width
+                dens_1 = amounts[j] * scale_1 * inv
+                dens_2 = amounts[j] * scale_2 * inv
+        else:
+            seg = bin_end - pos
+            if 0 <= k < n:
+                out_1[k] += dens_1 * seg
+                out_2[k] += dens_2 * seg
+            pos = bin_end
+            k += 1
+            bin_end = y0 + (k + 0.5) * h

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from wearlib.contacts import ContactsError, read_contacts, validate_contacts
+from wearlib.contacts import read_contacts, validate_contacts
 from wearlib.wear.accumulate import grid_for_range
 from wearlib.wear.config import WearConfig, wear_config
 
@@ -139,26 +139,27 @@ def _track_length(df: pd.DataFrame) -> float:
     return float((first["V"] * first["dt"]).sum())
 
 
-def compute_wear(
-    contacts: pd.DataFrame | str | os.PathLike[str],
-    strategy: str,
-    wheel_profile: Any,
-    config: Mapping[str, Any] | WearConfig | None = None,
-) -> WearResult:
-    """Archard wear of every wheel over a contact time series with ``strategy`` (one of ``STRATEGIES``).
+@dataclass
+class KernelInputs:
+    """Validated contacts turned into the kernels' arrays (``prepare_inputs``)."""
 
-    ``contacts``: a DataFrame with the contacts.parquet columns, or a path to such a file (read and validated
-    by wearlib.contacts). ``wheel_profile``: the wheel's Profile (its lateral range sets the grid).
-    ``config``: the ``wear`` section (None = ``DEFAULT_WEAR_CONFIG``). Inputs are validated before any work.
-    """
-    t0 = time.perf_counter()
-    if strategy not in STRATEGIES:
-        raise WearError(f"compute_wear: unknown strategy {strategy!r}; expected one of {list(STRATEGIES)}")
-    cfg = wear_config(config)
-    try:
-        df = _contacts_frame(contacts)
-    except ContactsError:
-        raise
+    frame: pd.DataFrame
+    grid: np.ndarray
+    rail_grid: np.ndarray
+    step: float
+    keys: np.ndarray
+    names: list[str]
+    rail_of_wheel: np.ndarray
+    track_length: float
+    common: tuple
+    grids: tuple
+
+
+def prepare_inputs(
+    contacts: pd.DataFrame | str | os.PathLike[str], wheel_profile: Any, cfg: WearConfig
+) -> KernelInputs:
+    """Validate the contacts and the patch extents, build the grids and the per-wheel row grouping."""
+    df = _contacts_frame(contacts)
     y_min, y_max = _wheel_range(wheel_profile)
     step = cfg["grid_step_m"]
     grid = grid_for_range(y_min, y_max, step)
@@ -176,11 +177,9 @@ def compute_wear(
     order = np.argsort(wheel_index, kind="stable").astype(np.int64)
     starts = np.searchsorted(wheel_index[order], np.arange(keys.size + 1)).astype(np.int64)
     names = [wheel_name(k // 2, "right" if k % 2 else "left") for k in keys]
-    rail_of_wheel = keys % 2  # 0 left rail, 1 right rail
 
     track_length = _track_length(df)
     inv_length = 1.0 / track_length if track_length > 0.0 else 0.0
-    wmap = cfg.wear_map
     col = {c: np.ascontiguousarray(df[c].to_numpy(dtype=np.float64)) for c in
            ("V", "dt", "xi", "eta", "phi", "N", "a", "b", "r", "delta", "y_wheel", "y_rail")}  # fmt: skip
     common = (
@@ -188,15 +187,42 @@ def compute_wear(
         col["r"], col["delta"], col["y_wheel"], col["y_rail"], cfg["hardness_pa"], cfg["wheel_share"],
     )  # fmt: skip
     grids = (float(grid[0]), step, grid.size, float(rail_grid[0]), step, rail_grid.size, inv_length)
+    return KernelInputs(df, grid, rail_grid, step, keys, names, keys % 2, track_length, common, grids)
+
+
+def run_kernel(strategy: str, inputs: KernelInputs, cfg: WearConfig) -> tuple:
+    """The numba wear kernel of ``strategy`` on prepared inputs (the raw per-wheel arrays)."""
+    wmap = cfg.wear_map
     if strategy == "global":
         from wearlib.wear.global_wear import global_wear_nb
 
-        out = global_wear_nb(*common, cfg["global_slip"] == "creepage_and_spin", wmap.k, wmap.v_breaks,
-                             wmap.p_breaks, wmap.table, *grids)  # fmt: skip
-    else:
-        from wearlib.wear.local_wear import local_wear
+        return global_wear_nb(*inputs.common, cfg["global_slip"] == "creepage_and_spin", wmap.k, wmap.v_breaks,
+                              wmap.p_breaks, wmap.table, *inputs.grids)  # fmt: skip
+    from wearlib.wear.local_wear import local_wear
 
-        out = local_wear(common, grids, wmap, cfg, LOCAL_FLEXIBILITY[strategy])
+    return local_wear(inputs.common, inputs.grids, wmap, cfg, LOCAL_FLEXIBILITY[strategy])
+
+
+def compute_wear(
+    contacts: pd.DataFrame | str | os.PathLike[str],
+    strategy: str,
+    wheel_profile: Any,
+    config: Mapping[str, Any] | WearConfig | None = None,
+) -> WearResult:
+    """Archard wear of every wheel over a contact time series with ``strategy`` (one of ``STRATEGIES``).
+
+    ``contacts``: a DataFrame with the contacts.parquet columns, or a path to such a file (read and validated
+    by wearlib.contacts). ``wheel_profile``: the wheel's Profile (its lateral range sets the grid).
+    ``config``: the ``wear`` section (None = ``DEFAULT_WEAR_CONFIG``). Inputs are validated before any work.
+    """
+    t0 = time.perf_counter()
+    if strategy not in STRATEGIES:
+        raise WearError(f"compute_wear: unknown strategy {strategy!r}; expected one of {list(STRATEGIES)}")
+    cfg = wear_config(config)
+    inputs = prepare_inputs(contacts, wheel_profile, cfg)
+    out = run_kernel(strategy, inputs, cfg)
+    grid, rail_grid, step, keys, names = inputs.grid, inputs.rail_grid, inputs.step, inputs.keys, inputs.names
+    rail_of_wheel, track_length, wmap = inputs.rail_of_wheel, inputs.track_length, cfg.wear_map
     wheel_n, wheel_r, rail_n_w, rail_r_w, zone_vol, total_vol, sample_vol, sample_zone = out
 
     rail_n = np.zeros((2, rail_grid.size))

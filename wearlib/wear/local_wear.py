@@ -25,8 +25,8 @@ from numba import njit, prange
 
 from wearlib.contact.fastsim import bound_code, fastsim_patch_nb, flexibility_code
 from wearlib.contact.kalker import kalker_coefficients_nb
-from wearlib.wear.accumulate import deposit_uniform_nb
-from wearlib.wear.maps import WearMap, zone_lookup_nb
+from wearlib.wear.accumulate import deposit_strips_nb
+from wearlib.wear.maps import WearMap
 
 __all__ = ["local_wear", "local_wear_nb"]
 
@@ -53,6 +53,11 @@ def local_wear_nb(
     sample_volume = np.zeros(n_rows)
     sample_zone = np.full(n_rows, -1, dtype=np.int8)
     inv_h = 1.0 / hardness
+    n_pcells = table.shape[1]
+    zone_cell = table.ravel()  # lookup cell (v cell * n_pcells + p cell) -> zone
+    k_cell = np.empty(zone_cell.size)
+    for c in range(zone_cell.size):
+        k_cell[c] = k_zone[zone_cell[c]]
     for w in prange(n_wheels):
         pz = np.empty((ny, nx))
         px = np.empty((ny, nx))
@@ -62,6 +67,9 @@ def local_wear_nb(
         ws = np.empty((ny, nx))
         slip = np.empty((ny, nx), dtype=np.uint8)
         zone_rate = np.zeros(n_zones)
+        strips = np.empty(ny)
+        cell = np.empty(nx, dtype=np.int64)
+        rate = np.empty(nx)
         for m in range(starts[w], starts[w + 1]):
             i = order[m]
             if N[i] <= 0.0 or dt[i] <= 0.0:
@@ -79,30 +87,43 @@ def local_wear_nb(
             for j in range(ny):
                 yj = -b[i] + (j + 0.5) * dy
                 dx = 2.0 * a[i] * math.sqrt(1.0 - (yj / b[i]) ** 2) / nx
-                strip = 0.0  # sum_i k p w dx / H over the slipping cells (m^2/s)
+                # zone of every cell from (w, p / H) through the map's cell table (same rule as
+                # zone_lookup_nb), written break by break so that the loops over the cells vectorise;
+                # cells in adhesion have w = 0 and contribute nothing whatever their zone.
                 for c in range(nx):
-                    if slip[j, c] == 0:
-                        continue
-                    z = zone_lookup_nb(ws[j, c], pz[j, c] * inv_h, v_breaks, p_breaks, table)
+                    cell[c] = 0
+                for m in range(v_breaks.shape[0]):
+                    brk = v_breaks[m]
+                    for c in range(nx):
+                        v = ws[j, c]
+                        cell[c] += n_pcells * (2 * (v > brk) + (v == brk))
+                for m in range(p_breaks.shape[0]):
+                    brk = p_breaks[m]
+                    for c in range(nx):
+                        q = pz[j, c] * inv_h
+                        cell[c] += 2 * (q > brk) + (q == brk)
+                strip = 0.0  # sum_i k p w dx / H over the cells (m^2/s)
+                for c in range(nx):
                     # seed paper eqs. (3) and (11): k p u / H with u = w dx / V, times V for a rate
-                    contrib = k_zone[z] * pz[j, c] * ws[j, c] * dx * inv_h
+                    contrib = k_cell[cell[c]] * pz[j, c] * ws[j, c] * dx * inv_h
+                    rate[c] = contrib
                     strip += contrib
-                    zone_rate[z] += contrib
-                if strip <= 0.0:
-                    continue
-                area = strip * to_area  # total (wheel + rail) cross-section area of this strip over dt
-                area_wheel = wheel_share * area
-                y1 = y_wheel[i] + (yj - 0.5 * dy) * cos_d
-                y2 = y_wheel[i] + (yj + 0.5 * dy) * cos_d
-                deposit_uniform_nb(wheel_y0, wheel_h, y1, y2, area_wheel * cos_d, area_wheel,
-                                   wheel_normal[w], wheel_radial[w])  # fmt: skip
-                # rail: volume of the strip over dt per unit track length
-                rail_area = (1.0 - wheel_share) * strip * dt[i] * dy * inv_track_length
-                y1 = y_rail[i] + (yj - 0.5 * dy) * cos_d
-                y2 = y_rail[i] + (yj + 0.5 * dy) * cos_d
-                deposit_uniform_nb(rail_y0, rail_h, y1, y2, rail_area * cos_d, rail_area,
-                                   rail_normal[w], rail_radial[w])  # fmt: skip
+                for c in range(nx):
+                    zone_rate[zone_cell[cell[c]]] += rate[c]
+                strips[j] = strip
                 sample_total += strip
+            if sample_total <= 0.0:
+                continue
+            # wheel: strip j's cross-section area over dt is strip * dt / (2 pi r) * dy, the wheel's share of
+            # it, normal depth over the width dy cos(delta) on the profile's lateral axis
+            width = dy * cos_d
+            wheel_area = wheel_share * to_area
+            deposit_strips_nb(wheel_y0, wheel_h, y_wheel[i] - b[i] * cos_d, width, strips, wheel_area * cos_d,
+                              wheel_area, wheel_normal[w], wheel_radial[w])  # fmt: skip
+            # rail: volume of each strip over dt per unit track length
+            rail_area = (1.0 - wheel_share) * dt[i] * dy * inv_track_length
+            deposit_strips_nb(rail_y0, rail_h, y_rail[i] - b[i] * cos_d, width, strips, rail_area * cos_d,
+                              rail_area, rail_normal[w], rail_radial[w])  # fmt: skip
             vol = sample_total * dy * dt[i]  # total Archard volume of the sample (m^3)
             total_volume[w] += vol
             sample_volume[i] = wheel_share * vol

@@ -218,15 +218,11 @@ def _representatives(breaks: np.ndarray) -> list[float]:
 
 @njit(cache=True, inline="always")
 def _cell(x: float, breaks: np.ndarray) -> int:
+    """Lookup cell of x among sorted, distinct breaks: 2 per break below x, +1 if x is a break (branch-free)."""
     idx = 0
     for m in range(breaks.shape[0]):
         b = breaks[m]
-        if x > b:
-            idx += 2
-        elif x == b:
-            return idx + 1
-        else:
-            return idx
+        idx += 2 * (x > b) + (x == b)
     return idx
 
 
