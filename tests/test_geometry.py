@@ -243,6 +243,31 @@ def test_noisy_measured_profile_keeps_every_shift_and_smoothing_restores_the_cur
     assert np.abs(geo.touching_patches(raw)["ky_wheel"]).max() > 10 * np.abs(b["ky_wheel"]).max()
 
 
+def test_different_left_and_right_wheels_mirror_when_swapped(new_pair):
+    wheel, rail = new_pair
+    worn = _profile(wheel.y, wheel.z - 0.6 * MM * np.exp(-((wheel.y - 4 * MM) / (12 * MM)) ** 2), "wheel", "worn")
+    shifts = np.array([-4.0, -1.0, 0.0, 2.5, 6.5]) * MM
+    a = geo.contact_table(wheel, rail, wheel_right=worn, shifts=shifts)
+    b = geo.contact_table(worn, rail, wheel_right=wheel, shifts=-shifts[::-1])
+    ta, tb = geo.touching_patches(a), geo.touching_patches(b)
+    for u in shifts:
+        for side, other in (("left", "right"), ("right", "left")):
+            ra = ta[np.isclose(ta["shift"], u) & (ta["side"] == side)].iloc[0]
+            rb = tb[np.isclose(tb["shift"], -u) & (tb["side"] == other)].iloc[0]
+            assert ra["y_wheel"] == pytest.approx(rb["y_wheel"], abs=1e-6)
+            assert ra["r"] == pytest.approx(rb["r"], abs=1e-9)
+            assert ra["roll"] == pytest.approx(-rb["roll"], abs=1e-9)
+    # the same wheel passed for the right side changes nothing
+    same = geo.contact_table(wheel, rail, wheel_right=wheel, rail_right=rail, shifts=shifts)
+    pd.testing.assert_frame_equal(same, geo.contact_table(wheel, rail, shifts=shifts))
+    # the axle ends lie r above their contact points: roll = difference of (z_contact + r) over the distance
+    # between the contact points (the worn right wheel touches lower on its rail's gauge side)
+    row_l, row_r = _touching(a, 0.0, "left"), _touching(a, 0.0, "right")
+    lift = (row_l["z_contact"] + row_l["r"]) - (row_r["z_contact"] + row_r["r"])
+    assert row_l["roll"] == pytest.approx(lift / (row_l["y_contact"] - row_r["y_contact"]), rel=0.02)
+    assert row_l["roll"] > 0
+
+
 # ------------------------------------------------------------------------------------------ synthetic pairs
 
 def _profile(y, z, kind, name):
