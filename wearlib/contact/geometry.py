@@ -332,7 +332,8 @@ def _run(setup: _Setup, shifts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.
     L, R = setup.left, setup.right
     _k.table_nb(shifts, L.prm, L.wheel.v, L.wheel.d, L.wheel.d2, L.rail.v, L.rail.d, L.rail.d2,
                 R.prm, R.wheel.v, R.wheel.d, R.wheel.d2, R.rail.v, R.rail.d, R.rail.d2,
-                setup.normal, setup.threshold, setup.prominence, setup.lever, SCAN_STRIDE, ROLL_SCAN_STRIDE, out, counts, roll, dz)
+                setup.normal, setup.threshold, setup.prominence, setup.lever, SCAN_STRIDE, ROLL_SCAN_STRIDE,
+                out, counts, roll, dz)
     return out, counts, roll, dz
 
 
