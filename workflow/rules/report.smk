@@ -19,6 +19,9 @@ rule report_iteration:
             labels={"strategy": "{strategy}", "iteration": "{iteration}"},
         ),
         svg=f"{ITER}/figures/iteration.svg",
+    params:
+        campaign=CAMPAIGN,
+        update_cfg=config["update"],
     log:
         log_of("report_iteration", "{strategy}/iter_{iteration}"),
     benchmark:
@@ -69,9 +72,7 @@ rule summary:
             category="Summary",
         ),
     params:
-        strategies=STRATEGIES,
-        iterations=N_ITERATIONS,
-        results=RESULTS,
+        benchmark_root=BENCH,
         update_cfg=config["update"],
     log:
         log_of("summary", "summary"),

@@ -13,6 +13,7 @@ rule simulate:
     output:
         contacts=f"{RESULTS}/{{simdir}}/contacts.parquet",
         states=f"{RESULTS}/{{simdir}}/states.parquet",
+        status=f"{RESULTS}/{{simdir}}/simulation.json",
     params:
         simulation=config["simulation"],
     log:

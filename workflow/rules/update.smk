@@ -8,6 +8,7 @@ rule update:
         wheel=lambda w: wheel_profile_of(w.strategy, int(w.iteration)),
         wear=f"{ITER}/wear.csv",
         stats=f"{ITER}/wear_stats.json",
+        simulation=lambda w: f"{simulation_dir(w.strategy, int(w.iteration))}/simulation.json",
         table=lambda w: f"{simulation_dir(w.strategy, int(w.iteration))}/contact_table.parquet",
     output:
         profile=f"{ITER}/profile_worn.csv",

@@ -6,6 +6,7 @@ rule wear:
     input:
         unpack(lambda w: previous_iteration(w, "wear.csv")),
         contacts=lambda w: f"{simulation_dir(w.strategy, int(w.iteration))}/contacts.parquet",
+        simulation=lambda w: f"{simulation_dir(w.strategy, int(w.iteration))}/simulation.json",
         wheel=lambda w: wheel_profile_of(w.strategy, int(w.iteration)),
     output:
         wear=f"{ITER}/wear.csv",

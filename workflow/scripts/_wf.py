@@ -76,6 +76,18 @@ def cascade_stopped(sm: Any, log: logging.Logger) -> bool:
     return True
 
 
+def simulation_failed(sm: Any, log: logging.Logger) -> str | None:
+    """The failure message if this iteration's simulation failed physically (simulation.json), else None."""
+    import json
+
+    with open(sm.input.simulation, encoding="utf-8") as f:
+        status = json.load(f)
+    if status["status"] != "failed":
+        return None
+    log.info("this iteration's simulation failed: %s", status["reason"])
+    return str(status["reason"])
+
+
 def carry_forward(src: str | os.PathLike[str], dst: str | os.PathLike[str], log: logging.Logger) -> None:
     """Copy the previous iteration's output unchanged (a stopped cascade computes nothing new)."""
     with atomic_output(dst) as tmp:

@@ -1,10 +1,14 @@
-"""Rule wear: the mission wear of this iteration with the cascade's strategy (wearlib.wear.compute_wear)."""
+"""Rule wear: the mission wear of this iteration with the cascade's strategy (wearlib.wear.compute_wear).
 
-from _wf import carry_forward, cascade_stopped, run
+After a stop, or when this iteration's simulation failed, the previous iteration's wear is carried forward
+(the update then passes the profile through or marks the cascade unstable).
+"""
+
+from _wf import carry_forward, cascade_stopped, run, simulation_failed
 
 
 def main(sm, log):
-    if cascade_stopped(sm, log):
+    if cascade_stopped(sm, log) or simulation_failed(sm, log):
         carry_forward(sm.input.previous, sm.output.wear, log)
         carry_forward(sm.input.previous.replace("wear.csv", "wear_stats.json"), sm.output.stats, log)
         return
