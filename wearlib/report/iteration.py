@@ -216,6 +216,7 @@ def profile_overlay_figure(current, new) -> Figure:
     with style_context():
         fig = new_figure(12.0, 4.0)
         axes = fig.subplots(1, 3)
+        fig.subplots_adjust(left=0.06, right=0.98, bottom=0.14, top=0.9, wspace=0.28)
         plot_profile_overlay(axes[0], current, new, title="wheel profile")
         plot_profile_overlay(axes[1], current, new, y_range=FLANGE_ZOOM, title="flange (zoom)", legend=False)
         plot_profile_overlay(axes[2], current, new, y_range=TREAD_ZOOM, title="tread (zoom)", legend=False)
@@ -228,7 +229,8 @@ def iteration_figure(*, current, new, wear_grid: np.ndarray, wear_depth: Mapping
     """The whole per-iteration report as one Figure (3 x 3 panels + the metrics table)."""
     with style_context():
         fig = new_figure(13.0, 12.0)
-        grid = fig.add_gridspec(3, 3, height_ratios=[1.0, 1.0, 1.15])
+        grid = fig.add_gridspec(3, 3, height_ratios=[1.0, 1.0, 1.15], left=0.06, right=0.95, bottom=0.02,
+                                top=0.95, hspace=0.3, wspace=0.45)
         a = [fig.add_subplot(grid[0, k]) for k in range(3)]
         plot_profile_overlay(a[0], current, new, title="wheel profile")
         plot_profile_overlay(a[1], current, new, y_range=FLANGE_ZOOM, title="flange (zoom)", legend=False)

@@ -1,7 +1,8 @@
 """Shared plot style and atomic figure writing for wearlib's report figures.
 
 Figures are built with the object-oriented API (``matplotlib.figure.Figure``), never pyplot, so that no GUI
-backend is needed and no global figure state leaks between calls. Axes are in millimetres (and km for
+backend is needed and no global figure state leaks between calls. PNG and SVG files carry no date or
+software stamp and SVG ids are salted with a constant, so the same figure gives the same bytes. Axes are in millimetres (and km for
 distances); everything passed in is SI.
 """
 
@@ -52,8 +53,12 @@ def style_context():
 
 
 def new_figure(width: float = 10.0, height: float = 6.0) -> Figure:
-    """A new figure (inches, constrained layout); call inside :func:`style_context`."""
-    return Figure(figsize=(width, height), layout="constrained")
+    """A new figure (inches); call inside :func:`style_context`.
+
+    Fixed margins (set by each figure function with ``subplots_adjust``) rather than constrained layout:
+    the layout solver tripled the time to write a report figure.
+    """
+    return Figure(figsize=(width, height))
 
 
 def strategy_color(name: str, order: Sequence[str] = ()) -> str:

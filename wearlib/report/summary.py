@@ -209,8 +209,11 @@ def profile_evolution_figure(profiles_by_strategy: Mapping[str, Sequence[Any]], 
     strategies = list(profiles_by_strategy)
     n = max(len(strategies), 1)
     with style_context():
-        fig = new_figure(3.6 * n + 1.0, 7.0)
+        width = 3.6 * n + 1.0
+        fig = new_figure(width, 7.0)
         axes = fig.subplots(2, n, squeeze=False, sharex=True)
+        fig.subplots_adjust(left=0.75 / width, right=1 - 0.15 / width, bottom=0.08, top=0.95, wspace=0.3,
+                            hspace=0.08)
         import matplotlib
 
         cmap = matplotlib.colormaps["viridis"]
@@ -257,6 +260,7 @@ def metrics_figure(table: pd.DataFrame, update_config: Mapping[str, Any] | None 
     with style_context():
         fig = new_figure(12.0, 7.5)
         axes = fig.subplots(2, 3).ravel()
+        fig.subplots_adjust(left=0.06, right=0.98, bottom=0.08, top=0.95, wspace=0.3, hspace=0.32)
         for ax, (name, key, factor, label, limit) in zip(axes, panels):
             for s in strategies:
                 every = table[table["strategy"] == s]
@@ -285,8 +289,10 @@ def metrics_figure(table: pd.DataFrame, update_config: Mapping[str, Any] | None 
 def distance_to_limit_figure(limit_table: pd.DataFrame) -> Figure:
     """The predicted distance to the first limit per strategy (km); hatched where extrapolated."""
     with style_context():
-        fig = new_figure(8.0, 0.5 * max(limit_table["strategy"].nunique(), 1) + 1.8)
+        height = 0.5 * max(limit_table["strategy"].nunique(), 1) + 1.8
+        fig = new_figure(8.0, height)
         ax = fig.subplots()
+        fig.subplots_adjust(left=1.3 / 8.0, right=0.97, bottom=0.75 / height, top=1 - 0.4 / height)
         strategies = list(dict.fromkeys(limit_table["strategy"]))
         for k, s in enumerate(strategies):
             rows = limit_table[(limit_table["strategy"] == s) & limit_table["first"]]
@@ -360,8 +366,10 @@ def timing_table(benchmarks: Mapping[str, Sequence[str | os.PathLike[str]]] | Se
 def timings_figure(table: pd.DataFrame) -> Figure:
     """Total wall time per rule (s), with the number of jobs and the mean per job."""
     with style_context():
-        fig = new_figure(8.0, 0.4 * max(len(table), 1) + 1.6)
+        height = 0.4 * max(len(table), 1) + 1.6
+        fig = new_figure(8.0, height)
         ax = fig.subplots()
+        fig.subplots_adjust(left=1.5 / 8.0, right=0.97, bottom=0.75 / height, top=1 - 0.4 / height)
         k = np.arange(len(table))
         ax.barh(k, table["total_s"], color="#1f77b4")
         for i, r in table.iterrows():
