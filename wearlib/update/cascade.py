@@ -173,6 +173,7 @@ def update_iteration(
         "smoothing_cutoff_m": si["smoothing_cutoff"],
         "mission_distance_m": float(mission_distance),
         "mission_max_depth_m": float(raw.max()),
+        "mission_max_depth_y_m": float(grid[int(np.argmax(raw))]),
         "mission_worn_area_m2": worn_area(s_grid, raw),
         "wear_peak_to_mean": wear_peak_to_mean(raw),
         "wear_peak_to_mean_smoothed": wear_peak_to_mean(sized_on),
