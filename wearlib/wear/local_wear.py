@@ -1,8 +1,12 @@
 """The local Archard strategies: FASTSIM on the patch grid, one wear zone per slipping cell.
 
 Per row of the contact series, FASTSIM (wearlib.contact.fastsim, slip-speed strategy ``three``,
-``original``, ``linear`` or ``squared``) gives for every cell (strip j, cell i) the pressure p (of FASTSIM's
-traction bound), the slip speed w (m/s) and the slip flag. In every slipping cell:
+``original``, ``linear`` or ``squared``, traction bound from the config) gives for every cell (strip j,
+cell i) the slip speed w (m/s) and the slip flag. The pressure p of a cell is the Hertz pressure of the
+patch, ``3 N / (2 pi a b) sqrt(1 - x^2/a^2 - y^2/b^2)`` at the cell centre, whatever FASTSIM's traction bound:
+the parabolic bound of original FASTSIM is a device of the simplified theory (it peaks 4/3 higher than Hertz)
+and would push cells into the Seizure zone (p >= 0.8 H) that the elastic solution keeps below it. In every
+slipping cell:
 
 - zone from (w, p / H) in the wear map; cells in adhesion do not wear;
 - sliding distance of a wheel particle crossing the cell, ``u = w / V * dx_j`` (seed paper eq. (11));
@@ -70,6 +74,7 @@ def local_wear_nb(
         strips = np.empty(ny)
         cell = np.empty(nx, dtype=np.int64)
         rate = np.empty(nx)
+        press = np.empty(nx)
         for m in range(starts[w], starts[w + 1]):
             i = order[m]
             if N[i] <= 0.0 or dt[i] <= 0.0:
@@ -84,9 +89,16 @@ def local_wear_nb(
             for z in range(n_zones):
                 zone_rate[z] = 0.0
             sample_total = 0.0
+            p_hertz = 1.5 * N[i] / (math.pi * a[i] * b[i])  # Hertz peak pressure 3N/(2 pi a b) (geometry.md)
             for j in range(ny):
                 yj = -b[i] + (j + 0.5) * dy
-                dx = 2.0 * a[i] * math.sqrt(1.0 - (yj / b[i]) ** 2) / nx
+                aj = a[i] * math.sqrt(1.0 - (yj / b[i]) ** 2)
+                dx = 2.0 * aj / nx
+                # Hertz pressure at the cell centres x_c = a_j - (c + 1/2) dx (FASTSIM's cell order):
+                # p = p0 sqrt(1 - x^2/a^2 - y^2/b^2) = p0 sqrt(a_j^2 - x_c^2) / a
+                for c in range(nx):
+                    xc = aj - (c + 0.5) * dx
+                    press[c] = p_hertz * math.sqrt(max(aj * aj - xc * xc, 0.0)) / a[i]
                 # zone of every cell from (w, p / H) through the map's cell table (same rule as
                 # zone_lookup_nb), written break by break so that the loops over the cells vectorise;
                 # cells in adhesion have w = 0 and contribute nothing whatever their zone.
@@ -100,12 +112,12 @@ def local_wear_nb(
                 for m in range(p_breaks.shape[0]):
                     brk = p_breaks[m]
                     for c in range(nx):
-                        q = pz[j, c] * inv_h
+                        q = press[c] * inv_h
                         cell[c] += 2 * (q > brk) + (q == brk)
                 strip = 0.0  # sum_i k p w dx / H over the cells (m^2/s)
                 for c in range(nx):
                     # seed paper eqs. (3) and (11): k p u / H with u = w dx / V, times V for a rate
-                    contrib = k_cell[cell[c]] * pz[j, c] * ws[j, c] * dx * inv_h
+                    contrib = k_cell[cell[c]] * press[c] * ws[j, c] * dx * inv_h
                     rate[c] = contrib
                     strip += contrib
                 for c in range(nx):
