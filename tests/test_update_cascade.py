@@ -186,3 +186,18 @@ def test_bad_inputs_fail_before_any_work(wheel):
 
     with pytest.raises(UpdateConfigError, match="update.wheel"):
         update_iteration(wheel, GRID, _wear(), MISSION, iteration=0, max_iterations=2, config={"wheel": "front"})
+
+
+def test_the_next_iteration_reads_back_the_same_profile_and_metrics(wheel, tmp_path):
+    from wearlib.profiles import read_profile, write_profile
+    from wearlib.update import read_metrics, write_metrics
+
+    new, m = update_iteration(wheel, GRID, _wear(), MISSION, iteration=0, max_iterations=3)
+    write_profile(new, tmp_path / "profile_worn.csv")
+    write_metrics(m, tmp_path / "metrics.json")
+    back = read_profile(tmp_path / "profile_worn.csv")
+    np.testing.assert_array_equal(back.z, new.z)
+    a = update_iteration(new, GRID, _wear(), MISSION, iteration=1, max_iterations=3, previous_metrics=m)[1]
+    b = update_iteration(back, GRID, _wear(), MISSION, iteration=1, max_iterations=3,
+                         previous_metrics=read_metrics(tmp_path / "metrics.json"))[1]
+    assert a == b
