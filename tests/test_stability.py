@@ -160,3 +160,15 @@ def test_write_and_read_metrics(tmp_path):
     (tmp_path / "other.json").write_text(json.dumps({"a": 1}))
     with pytest.raises(ValueError, match="other.json"):
         read_metrics(tmp_path / "other.json")
+
+
+def test_stability_metrics_of_the_new_s1002_against_itself():
+    from wearlib.profiles import s1002
+    from wearlib.update import stability_metrics
+
+    p = s1002()
+    m = stability_metrics(p, p)
+    assert m["Sd_m"] == pytest.approx(32.5e-3, abs=1e-5) and m["rms_change_m"] == 0.0
+    assert m["curvature_growth_per_m"] == 0.0
+    assert m["max_curvature_per_m"] == pytest.approx(1 / 0.012, rel=1e-3)  # the R12 flange tip arc
+    assert json.loads(json.dumps(m)) == m

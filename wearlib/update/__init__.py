@@ -4,7 +4,13 @@ The workflow's update script calls :func:`update_iteration` (or :func:`pass_thro
 :func:`write_metrics`; the pieces are importable for tests and notebooks. See docs/update.md.
 """
 
-from wearlib.update.cascade import conicity_metrics, grid_arc_length, pass_through, update_iteration
+from wearlib.update.cascade import (
+    conicity_metrics,
+    grid_arc_length,
+    pass_through,
+    stability_metrics,
+    update_iteration,
+)
 from wearlib.update.config import DEFAULT_UPDATE_CONFIG, UpdateConfigError, validate_update_config
 from wearlib.update.metrics import (
     STATUSES,
@@ -41,6 +47,7 @@ __all__ = [
     "remove_wear_arrays",
     "select_wheel_wear",
     "smooth_distribution",
+    "stability_metrics",
     "step_scale",
     "update_iteration",
     "validate_update_config",

@@ -27,7 +27,7 @@ from wearlib.update.profile_update import arc_length, inward_normal, remove_wear
 from wearlib.update.smoothing import smooth_distribution, worn_area
 from wearlib.update.step import select_wheel_wear, step_scale
 
-__all__ = ["grid_arc_length", "update_iteration", "pass_through", "conicity_metrics"]
+__all__ = ["grid_arc_length", "update_iteration", "pass_through", "conicity_metrics", "stability_metrics"]
 
 _CONICITY_AMPLITUDE = 0.003  # EN 15302 equivalent conicity at 3 mm amplitude (DESIGN.md 4.2)
 
@@ -62,6 +62,17 @@ def conicity_metrics(contact_table) -> dict[str, Any]:
 
 def _zone(y: np.ndarray, si: Mapping[str, float]) -> np.ndarray:
     return (y >= si["flange_back_limit"]) & (y <= si["field_side_limit"])
+
+
+def stability_metrics(new, current, config: Mapping[str, Any] | None = None, contact_table=None) -> dict[str, Any]:
+    """The profile-side stability metrics of ``new`` against ``current`` as a JSON-able dict (SI keys):
+    Sd, Sh, qR, max curvature and curvature growth in the worn zone, RMS change, and, with a contact table
+    (of ``new``), the equivalent conicity at 3 mm and the contact-point jumps. ``update_iteration`` adds the
+    wear, step and status entries."""
+    out = _profile_metrics(new, current, validate_update_config(config)["si"])
+    if contact_table is not None:
+        out.update(conicity_metrics(contact_table))
+    return out
 
 
 def _profile_metrics(new, current, si: Mapping[str, float]) -> dict[str, Any]:
