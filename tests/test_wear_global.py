@@ -162,3 +162,21 @@ def test_mirrored_series_give_mirrored_wear(strategy):
         centre = df["y_wheel"].iloc[0]
         weight = (one * (res.grid - centre)).sum() / one.sum()
         assert abs(weight) > 1e-5
+
+
+@pytest.mark.parametrize("strategy", ["global", "local-squared"])
+def test_deterministic_whatever_the_thread_count(strategy):
+    import numba
+
+    df = _mixed_series()
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = compute_wear(df, strategy, PROFILE_Y)
+        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        two = compute_wear(df, strategy, PROFILE_Y)
+    finally:
+        numba.set_num_threads(before)
+    np.testing.assert_array_equal(one.depth.to_numpy(), two.depth.to_numpy())
+    np.testing.assert_array_equal(one.rail_depth.to_numpy(), two.rail_depth.to_numpy())
+    assert one.volume.equals(two.volume)
