@@ -131,8 +131,11 @@ def _relative_change(a: pd.DataFrame, b: pd.DataFrame) -> pd.DataFrame:
 
 
 def test_step_halving_changes_curve_averages_below_1_percent(setup, r300):
-    half = _run(setup, _curve(300.0), output_rate_hz=100.0, dt=2.5e-4)
-    assert r300.info["dt_s"] == pytest.approx(5e-4)
+    # at constant speed the speed-adapted step is constant: r300 ran at dt = t_out / n with n = its steps per
+    # sampling interval; the check halves it
+    n = round(0.01 / r300.info["mean_dt_s"])
+    assert n * r300.info["mean_dt_s"] == pytest.approx(0.01)
+    half = _run(setup, _curve(300.0), output_rate_hz=100.0, dt=0.01 / (2 * n))
     rel = _relative_change(_averages(r300), _averages(half))
     assert rel.to_numpy().max() < 0.01, rel
 

@@ -44,6 +44,8 @@ __all__ = [
     "creep_table",
     "creep_lookup_nb",
     "creep_forces_nb",
+    "kalker_grid",
+    "kalker_eval_nb",
     "normalised_creepages",
 ]
 
@@ -75,7 +77,7 @@ class CreepTable:
         shape = arrs[0].shape
         flat = [np.ascontiguousarray(v).ravel() for v in arrs]
         out = np.empty((flat[0].size, 3))
-        _lookup_many(self.data, self.axes, *flat, float(mu), float(G), float(nu), out)
+        _lookup_many(self.data, self.axes, kalker_grid(nu), *flat, float(mu), float(G), out)
         return out[:, 0].reshape(shape), out[:, 1].reshape(shape), out[:, 2].reshape(shape)
 
 
@@ -85,11 +87,41 @@ def _axes() -> np.ndarray:
                      math.pi / (_N_BETA - 1), _N_BETA])
 
 
+def kalker_grid(nu: float, n: int = 1201) -> np.ndarray:
+    """Kalker's C11, C22, C23 (wearlib.contact.kalker) on a fine grid of log10(a/b) in [-3, 3], columns
+    (log10 g, C11, C22, C23), for the fast interpolation in ``creep_forces_nb``."""
+    from wearlib.contact.kalker import kalker_coefficients
+
+    lg = np.linspace(-3.0, 3.0, n)
+    c11, c22, c23, _ = kalker_coefficients(10.0**lg, float(nu))
+    return np.ascontiguousarray(np.column_stack([lg, c11, c22, c23]))
+
+
+@njit(cache=True)
+def kalker_eval_nb(kal: np.ndarray, g: float) -> tuple[float, float, float]:
+    """(C11, C22, C23) interpolated linearly in log10(g) from ``kalker_grid`` (clamped)."""
+    n = kal.shape[0]
+    t = (math.log10(g) - kal[0, 0]) / (kal[1, 0] - kal[0, 0])
+    if t < 0.0:
+        t = 0.0
+    if t > n - 1.0:
+        t = n - 1.0
+    i = min(int(t), n - 2)
+    w = t - i
+    return (kal[i, 1] + w * (kal[i + 1, 1] - kal[i, 1]), kal[i, 2] + w * (kal[i + 1, 2] - kal[i, 2]),
+            kal[i, 3] + w * (kal[i + 1, 3] - kal[i, 3]))
+
+
 @njit(cache=True)
 def normalised_creepages(a: float, b: float, xi: float, eta: float, phi: float, p0: float, mu: float,
                          G: float, nu: float) -> tuple[float, float, float]:
     """(n_x, n_y, f) of the seed paper eq. (5) with Kalker's three flexibilities L1, L2, L3."""
     c11, c22, c23, _ = kalker_coefficients_nb(a / b, nu)
+    return _normalise(a, b, xi, eta, phi, p0, mu, G, c11, c22, c23)
+
+
+@njit(cache=True)
+def _normalise(a, b, xi, eta, phi, p0, mu, G, c11, c22, c23):
     L1 = 8.0 * a / (3.0 * c11 * G)  # Kalker (1982); reference/geometry.md
     L2 = 8.0 * a / (3.0 * c22 * G)
     L3 = math.pi * a * math.sqrt(a / b) / (4.0 * c23 * G)
@@ -143,22 +175,24 @@ def creep_lookup_nb(data: np.ndarray, axes: np.ndarray, g: float, nxn: float, ny
 
 
 @njit(cache=True)
-def creep_forces_nb(data: np.ndarray, axes: np.ndarray, a: float, b: float, xi: float, eta: float,
-                    phi: float, N: float, mu: float, G: float, nu: float) -> tuple[float, float, float]:
-    """Creep forces (Fx, Fy, Mz) on the wheel (N, N, N m) of one Hertz patch from the table; N <= 0 gives 0."""
+def creep_forces_nb(data: np.ndarray, axes: np.ndarray, kal: np.ndarray, a: float, b: float, xi: float,
+                    eta: float, phi: float, N: float, mu: float, G: float) -> tuple[float, float, float]:
+    """Creep forces (Fx, Fy, Mz) on the wheel (N, N, N m) of one Hertz patch from the table, with Kalker's
+    coefficients from ``kal = kalker_grid(nu)``; N <= 0 gives 0."""
     if N <= 0.0 or a <= 0.0 or b <= 0.0:
         return 0.0, 0.0, 0.0
     p0 = 3.0 * N / (2.0 * math.pi * a * b)  # Hertz peak pressure
-    nxn, nyn, f = normalised_creepages(a, b, xi, eta, phi, p0, mu, G, nu)
+    c11, c22, c23 = kalker_eval_nb(kal, a / b)
+    nxn, nyn, f = _normalise(a, b, xi, eta, phi, p0, mu, G, c11, c22, c23)
     fx, fy, mz = creep_lookup_nb(data, axes, a / b, nxn, nyn, f)
     s = mu * N
     return s * fx, s * fy, s * mz * math.sqrt(a * b)
 
 
 @njit(cache=True, parallel=True)
-def _lookup_many(data, axes, a, b, xi, eta, phi, N, mu, G, nu, out):
+def _lookup_many(data, axes, kal, a, b, xi, eta, phi, N, mu, G, out):
     for i in prange(a.size):
-        fx, fy, mz = creep_forces_nb(data, axes, a[i], b[i], xi[i], eta[i], phi[i], N[i], mu, G, nu)
+        fx, fy, mz = creep_forces_nb(data, axes, kal, a[i], b[i], xi[i], eta[i], phi[i], N[i], mu, G)
         out[i, 0] = fx
         out[i, 1] = fy
         out[i, 2] = mz

@@ -331,8 +331,8 @@ def _load_share(Kc, gap, active, n, Q):
 
 @njit(cache=True)
 def rhs_nb(x, dx, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x,
-           body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, fratio,
-           diag, wdiag, update):
+           body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, kal,
+           fratio, diag, wdiag, update):
     """Time derivative dx of the state x. Fills ``diag`` (4, 2, 2, N_DIAG) and ``wdiag`` (4, 2, N_WDIAG) with
     the contact results; when ``update`` the lagged creep-force ratios ``fratio`` (4, 2, 2) are refreshed.
     Returns (status, wheelset, side)."""
@@ -548,7 +548,7 @@ def rhs_nb(x, dx, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_
                 s_z = ddz * ud + lv * rolld
                 eta = (sg * s_y * cd + s_z * sd) / V
                 phi = (-Omega * math.sin(dl - sg * roll) + sg * (psid + V * kw) * cd) / V
-                Fx, Fy, Mz = creep_forces_nb(ctab, caxes, a, b, xi, eta, phi, N, mu, Gm, nu)
+                Fx, Fy, Mz = creep_forces_nb(ctab, caxes, kal, a, b, xi, eta, phi, N, mu, Gm)
                 fy_tr = sg * (-N * sd + Fy * cd)
                 gen[2 * i] += fy_tr
                 gen[2 * i + 1] += -lv * Fx + sg * Mz * cd
@@ -594,12 +594,41 @@ def rhs_nb(x, dx, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_
 # the source file of the cached function only, so a loop cached in another file would keep running an old
 # right-hand side after this file changes.
 @njit(cache=True)
-def run_nb(x0, dt, n_steps, n_sub, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear,
-           k_grav, body_x, body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab,
-           caxes, out_t, out_x, out_diag, out_wdiag):
-    """Integrate n_steps of dt from x0; sample every n_sub steps (sample 0 at t = 0).
+def _checks(x, k1, diag, wdiag, par, nadal_dist, h, st):
+    """Status after a first-stage evaluation: non-finite state, the right-hand side's own status, flange climb
+    (a loaded contact beyond the flange's steepest point) and Nadal (Y/Q above the limit over a distance)."""
+    n = x.shape[0]
+    for k in range(n):
+        if not math.isfinite(x[k]) or not math.isfinite(k1[k]):
+            return ST_NONFINITE, -1, -1
+    if st[0] != ST_OK:
+        return st[0], st[1], st[2]
+    V = k1[I_S]
+    for i in range(4):
+        for j in range(2):
+            for p in range(2):
+                if diag[i, j, p, D_ACTIVE] > 0.0 and diag[i, j, p, D_YW] < par[P_FLANGE_YW]:
+                    return ST_CLIMB, i, j
+            yq = wdiag[i, j, W_Y] / wdiag[i, j, W_Q]
+            if yq > par[P_NADAL]:
+                nadal_dist[i, j] += h * V
+                if nadal_dist[i, j] > par[P_NADAL_TIME_M]:
+                    return ST_NADAL, i, j
+            else:
+                nadal_dist[i, j] = 0.0
+    return ST_OK, -1, -1
 
-    Returns (status, step, wheelset, side, n_samples)."""
+
+@njit(cache=True)
+def run_nb(x0, t_out, n_samples, n_sub, min_sub, lam_v, lam_dt, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f,
+           bump_clear, k_grav, body_x, body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht,
+           ctab, caxes, kal, out_t, out_x, out_diag, out_wdiag):
+    """Integrate from x0 over n_samples - 1 sampling intervals of t_out, recording sample k at t = k t_out.
+
+    Each interval is divided into RK4 steps: n_sub of them if n_sub > 0 (fixed step t_out / n_sub), else
+    speed-adapted: the fewest steps (at least min_sub) with |lambda(V)| h <= lam_dt, where |lambda(V)| = lam_v / V (the stiffest
+    eigenvalues are creep-damping rates, proportional to 1 / V). Returns (status, t, wheelset, side,
+    n_recorded, n_steps)."""
     x = x0.copy()
     n = x.shape[0]
     k1 = np.zeros(n)
@@ -612,77 +641,71 @@ def run_nb(x0, dt, n_steps, n_sub, par, minv, J, ke, ce, einfo, bump_elems, bump
     sdiag = np.zeros((4, 2, 2, N_DIAG))
     swdiag = np.zeros((4, 2, N_WDIAG))
     fratio = np.zeros((4, 2, 2))
-    nadal_time = np.zeros((4, 2))
-    n_out = 0
-    # initialise the lagged ratios at the initial state (two passes)
-    for _ in range(3):
+    nadal_dist = np.zeros((4, 2))
+    st = np.zeros(3, dtype=np.int64)
+    n_steps = 0
+    for _ in range(3):  # initialise the lagged creep-force ratios at the initial state
         rhs_nb(x, k1, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x,
-               body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, fratio,
+               body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, kal, fratio,
                diag, wdiag, True)
-    for step in range(n_steps + 1):
-        st, bw, bs = rhs_nb(x, k1, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav,
-                            body_x, body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht,
-                            ctab, caxes, fratio, diag, wdiag, True)
-        finite = True
-        for k in range(n):
-            if not math.isfinite(x[k]) or not math.isfinite(k1[k]):
-                finite = False
-                break
-        if not finite:
-            return ST_NONFINITE, step, -1, -1, n_out
-        if st != ST_OK:
-            return st, step, bw, bs, n_out
-        # flange climb: loaded contact beyond the flange's steepest point (towards the tip)
-        for i in range(4):
-            for j in range(2):
-                for p in range(2):
-                    if diag[i, j, p, D_ACTIVE] > 0.0 and diag[i, j, p, D_YW] < par[P_FLANGE_YW]:
-                        return ST_CLIMB, step, i, j, n_out
-                yq = wdiag[i, j, W_Y] / wdiag[i, j, W_Q]
-                if yq > par[P_NADAL]:
-                    nadal_time[i, j] += dt
-                    V = k1[I_S]
-                    if nadal_time[i, j] * V > par[P_NADAL_TIME_M]:
-                        return ST_NADAL, step, i, j, n_out
-                else:
-                    nadal_time[i, j] = 0.0
-        if step % n_sub == 0:
-            if n_out < out_t.shape[0]:
-                out_t[n_out] = step * dt
-                out_x[n_out, :] = x
-                out_diag[n_out] = diag
-                out_wdiag[n_out] = wdiag
-                n_out += 1
-        if step == n_steps:
-            break
-        for k in range(n):
-            xt[k] = x[k] + 0.5 * dt * k1[k]
-        rhs_nb(xt, k2, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x,
-               body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, fratio,
-               sdiag, swdiag, False)
-        for k in range(n):
-            xt[k] = x[k] + 0.5 * dt * k2[k]
-        rhs_nb(xt, k3, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x,
-               body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, fratio,
-               sdiag, swdiag, False)
-        for k in range(n):
-            xt[k] = x[k] + dt * k3[k]
-        rhs_nb(xt, k4, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x,
-               body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, fratio,
-               sdiag, swdiag, False)
-        for k in range(n):
-            x[k] += dt / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
-    return ST_OK, n_steps, -1, -1, n_out
+    t = 0.0
+    for ks in range(n_samples):
+        if n_sub > 0:
+            m_sub = n_sub
+        else:
+            _, _, _, _, v2, _, _, _ = track_eval_nb(tr, x[I_S], par[P_S0])
+            V = math.sqrt(v2)
+            m_sub = int(math.ceil(t_out * lam_v / (V * lam_dt)))
+            if m_sub < min_sub:
+                m_sub = min_sub
+        h = t_out / m_sub
+        for sub in range(m_sub):
+            a0, a1, a2 = rhs_nb(x, k1, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear,
+                                k_grav, body_x, body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0,
+                                du, ht, ctab, caxes, kal, fratio, diag, wdiag, True)
+            st[0] = a0
+            st[1] = a1
+            st[2] = a2
+            c0, c1, c2 = _checks(x, k1, diag, wdiag, par, nadal_dist, h, st)
+            if c0 != ST_OK:
+                return c0, t, c1, c2, ks, n_steps
+            if sub == 0:
+                out_t[ks] = t
+                out_x[ks, :] = x
+                out_diag[ks] = diag
+                out_wdiag[ks] = wdiag
+                if ks == n_samples - 1:
+                    return ST_OK, t, -1, -1, n_samples, n_steps
+            for k in range(n):
+                xt[k] = x[k] + 0.5 * h * k1[k]
+            rhs_nb(xt, k2, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x,
+                   body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, kal, fratio,
+                   sdiag, swdiag, False)
+            for k in range(n):
+                xt[k] = x[k] + 0.5 * h * k2[k]
+            rhs_nb(xt, k3, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x,
+                   body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, kal, fratio,
+                   sdiag, swdiag, False)
+            for k in range(n):
+                xt[k] = x[k] + h * k3[k]
+            rhs_nb(xt, k4, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x,
+                   body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, kal, fratio,
+                   sdiag, swdiag, False)
+            for k in range(n):
+                x[k] += h / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
+            n_steps += 1
+        t = (ks + 1) * t_out
+    return ST_OK, t, -1, -1, n_samples, n_steps
 
 
 @njit(cache=True)
 def rhs_once_nb(x, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x, body_m,
-                body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, fratio):
+                body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes, kal, fratio):
     """One evaluation of the right-hand side (for linearisation): (dx, diag, wdiag, status)."""
     dx = np.zeros(N_STATE)
     diag = np.zeros((4, 2, 2, N_DIAG))
     wdiag = np.zeros((4, 2, N_WDIAG))
     st, _, _ = rhs_nb(x, dx, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_clear, k_grav, body_x,
                       body_m, body_iz, body_dof, ws_load, tr, ct, cex, croll, cdz, u0, du, ht, ctab, caxes,
-                      fratio, diag, wdiag, False)
+                      kal, fratio, diag, wdiag, False)
     return dx, diag, wdiag, st

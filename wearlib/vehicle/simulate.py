@@ -146,6 +146,7 @@ class Prepared:
     hertz: np.ndarray
     creep_data: np.ndarray
     creep_axes: np.ndarray
+    kalker: np.ndarray
     flange_angle: float
     nadal: float
 
@@ -153,7 +154,7 @@ class Prepared:
         a = self.model
         return (a.par, a.minv, a.J, a.ke, a.ce, a.einfo, a.bump_elems, a.bump_d, a.bump_f, a.bump_clearance,
                 a.k_grav, a.body_x, a.body_m, a.body_iz, a.body_dof, a.ws_load, self.track, self.ct, self.cex,
-                self.roll, self.dz, self.u0, self.du, self.hertz, self.creep_data, self.creep_axes)
+                self.roll, self.dz, self.u0, self.du, self.hertz, self.creep_data, self.creep_axes, self.kalker)
 
 
 _HERTZ: list[np.ndarray] = []
@@ -162,7 +163,7 @@ _HERTZ: list[np.ndarray] = []
 def prepare(vehicle: Vehicle, track, wheel, rail, contact: Any = None, *, nadal_distance: float = 2.0
             ) -> Prepared:
     """Build the numba inputs (contact table computed here unless ``contact`` is a table DataFrame)."""
-    from wearlib.contact.creep import creep_table
+    from wearlib.contact.creep import creep_table, kalker_grid
     from wearlib.contact.geometry import contact_table, contact_table_arrays
 
     if isinstance(contact, pd.DataFrame):
@@ -181,7 +182,8 @@ def prepare(vehicle: Vehicle, track, wheel, rail, contact: Any = None, *, nadal_
         _HERTZ.append(m.hertz_table())
     tab = creep_table()
     return Prepared(model=model, track=m.track_model_arrays(track), ct=ct, cex=cex, roll=roll, dz=dz, u0=u0,
-                    du=du, hertz=_HERTZ[0], creep_data=tab.data, creep_axes=tab.axes, flange_angle=gamma,
+                    du=du, hertz=_HERTZ[0], creep_data=tab.data, creep_axes=tab.axes,
+                    kalker=kalker_grid(vehicle.poisson_ratio), flange_angle=gamma,
                     nadal=nad)
 
 
@@ -209,32 +211,37 @@ STATE_NAMES = ([f"ws{i + 1}_{n}" for i in range(4) for n in ("y", "yaw")]
 
 
 def simulate(vehicle: Vehicle, track, wheel, rail, *, contact: Any = None, output_rate_hz: float = 100.0,
-             dt: float | None = None, max_dt: float = 5.0e-4, initial_lateral: float = 0.0,
-             start: float | None = None, end: float | None = None, nadal_distance: float = 2.0
-             ) -> SimulationResult:
+             dt: float | None = None, max_dt: float = 1.0e-3, step_factor: float = 1.3,
+             initial_lateral: float = 0.0, start: float | None = None, end: float | None = None,
+             nadal_distance: float = 2.0) -> SimulationResult:
     """Run ``vehicle`` over ``track`` (carbody centre from ``start`` to ``end``, default the whole track).
 
     ``contact``: a contact table (DataFrame from wearlib.contact.geometry.contact_table) of this wheel/rail
     pair, or a dict of contact_table options, or None (defaults). ``output_rate_hz``: sampling of the outputs;
-    each sample carries dt = 1 / rate. ``dt``: integration step (default: the largest step <= ``max_dt`` that
-    divides the sampling interval). ``initial_lateral``: initial lateral offset of every wheelset (m).
-    Raises SimulationError on derailment, loss of contact, a Nadal exceedance or instability."""
+    each sample carries dt = 1 / rate. ``dt``: a fixed RK4 step that divides the sampling interval; by default
+    the step adapts to the speed: the largest step <= ``max_dt`` dividing the sampling interval with
+    |lambda(V)| dt <= ``step_factor``, lambda(V) the stiffest eigenvalue of the linearised model (creep
+    damping, proportional to 1/V; RK4 is stable up to 2.78). ``initial_lateral``: initial lateral offset of
+    every wheelset (m). Raises SimulationError on derailment, loss of contact, a Nadal exceedance or
+    instability; ValueError on bad arguments or a step beyond the stability limit."""
     import time
 
     from wearlib.contacts import validate_contacts
 
     if not (isinstance(output_rate_hz, (int, float)) and math.isfinite(output_rate_hz) and output_rate_hz > 0):
         raise ValueError(f"simulate: output_rate_hz = {output_rate_hz!r}; expected a positive number")
+    if not (0.0 < step_factor <= RK4_STEP_LIMIT):
+        raise ValueError(f"simulate: step_factor = {step_factor!r}; expected 0 < step_factor <= {RK4_STEP_LIMIT}")
     t_out = 1.0 / float(output_rate_hz)
-    if dt is None:
-        n_sub = max(1, int(math.ceil(t_out / max_dt - 1e-9)))
-        dt = t_out / n_sub
-    else:
+    if dt is not None:
         if not (dt > 0 and math.isfinite(dt)):
             raise ValueError(f"simulate: dt = {dt!r}; expected a positive step in s")
         n_sub = max(1, int(round(t_out / dt)))
         if abs(n_sub * dt - t_out) > 1e-9 * t_out:
             raise ValueError(f"simulate: dt = {dt} s must divide the sampling interval 1/output_rate_hz = {t_out} s")
+    else:
+        n_sub = 0
+    min_sub = max(1, int(math.ceil(t_out / max_dt - 1e-9)))
     s_start = float(track.start if start is None else start)
     s_end = float(track.end if end is None else end)
     if not (track.start <= s_start < s_end <= track.end):
@@ -242,41 +249,38 @@ def simulate(vehicle: Vehicle, track, wheel, rail, *, contact: Any = None, outpu
                          f"{track.start} ... {track.end} m")
     prep = prepare(vehicle, track, wheel, rail, contact, nadal_distance=nadal_distance)
     lam, v_min = stiffest_eigenvalue_of(prep, track)
-    if lam * dt > RK4_STEP_LIMIT:
+    if dt is not None and lam * dt > RK4_STEP_LIMIT:
         raise ValueError(f"simulate: dt = {dt:g} s is too large for explicit RK4: the stiffest eigenvalue of the "
                          f"linearised model at the lowest speed {v_min:.1f} m/s is {lam:.0f} 1/s, so |lambda| dt = "
                          f"{lam * dt:.2f} > {RK4_STEP_LIMIT} (RK4 is stable up to 2.78 on the real axis; the "
                          f"margin covers flange patches); use dt <= {RK4_STEP_LIMIT / lam:.2e} s")
     duration = float(track.time_at(s_end) - track.time_at(s_start))
-    n_steps = int(math.floor(duration / dt + 1e-9))
-    n_samples = n_steps // n_sub + 1
+    n_samples = int(math.floor(duration / t_out + 1e-9)) + 1
     x0 = np.zeros(m.N_STATE)
     x0[m.I_S] = s_start
     for i in range(4):
         x0[2 * i] = initial_lateral
-    from wearlib.vehicle.integrate import run_nb
-
     out_t = np.zeros(n_samples)
     out_x = np.zeros((n_samples, m.N_STATE))
     out_d = np.zeros((n_samples, 4, 2, 2, m.N_DIAG))
     out_w = np.zeros((n_samples, 4, 2, m.N_WDIAG))
     t0 = time.perf_counter()
-    st, step, bw, bs, n_out = run_nb(x0, dt, n_steps, n_sub, *prep.args(), out_t, out_x, out_d, out_w)
+    st, t_stop, bw, bs, n_out, n_steps = m.run_nb(x0, t_out, n_samples, n_sub, min_sub, lam * v_min, step_factor,
+                                                  *prep.args(), out_t, out_x, out_d, out_w)
     wall = time.perf_counter() - t0
     if st != m.ST_OK:
-        t_fail = step * dt
         s_fail = float(out_x[n_out - 1, m.I_S]) if n_out else s_start
-        if n_out:
-            v_last = float(np.sqrt(max(prep.track[:, 3].min(), 0.0)))
-            s_fail += v_last * 0.0
-        raise SimulationError(_STATUS_TEXT.get(st, f"status {st}"), t_fail, s_fail,
+        raise SimulationError(_STATUS_TEXT.get(st, f"status {st}"), float(t_stop), s_fail,
                               None if bw < 0 else bw + 1, None if bs < 0 else ("left", "right")[bs])
     out_t, out_x, out_d, out_w = out_t[:n_out], out_x[:n_out], out_d[:n_out], out_w[:n_out]
     contacts = _contacts_frame(out_t, out_x, out_d, prep, track, t_out)
     validate_contacts(contacts, "simulate")
     states = _states_frame(out_t, out_x, out_w, prep, track, vehicle)
-    info = {"dt_s": dt, "stiffest_eigenvalue_1ps": lam, "rk4_stability_margin": 2.785 / (lam * dt), "output_rate_hz": float(output_rate_hz), "n_steps": n_steps, "wall_s": wall,
-            "simulated_s": n_steps * dt, "nadal_limit": prep.nadal, "flange_angle_rad": prep.flange_angle}
+    simulated = float(out_t[-1]) if n_out else 0.0
+    info = {"dt_s": (t_out / n_sub) if n_sub else None, "mean_dt_s": simulated / max(n_steps, 1),
+            "adaptive_step": n_sub == 0, "stiffest_eigenvalue_1ps": lam, "at_speed_mps": v_min,
+            "output_rate_hz": float(output_rate_hz), "n_steps": int(n_steps), "wall_s": wall,
+            "simulated_s": simulated, "nadal_limit": prep.nadal, "flange_angle_rad": prep.flange_angle}
     return SimulationResult(contacts=contacts, states=states, info=info)
 
 
