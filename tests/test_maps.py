@@ -131,7 +131,9 @@ def test_lookup_table_agrees_with_rectangles():
     user = wear_map_from_config(_zones(("a", "[0, 0.3]", "[0, 0.5)"), ("b", "(0.3, inf)", "[0, 0.5)"),
                                        ("c", "[0, 1)", "[0.5, inf)"), ("d", "[1, inf)", "[0.5, inf)")))  # fmt: skip
     rng = np.random.default_rng(3)
-    for m in (kth_map(), user):
+    single = wear_map_from_config(_zones(("all", "[0, inf)", "[0, inf)")))
+    assert single.v_breaks.size == 0 and single.p_breaks.size == 0
+    for m in (kth_map(), user, single):
         v = np.concatenate([rng.uniform(0, 2, 2000), np.repeat([0.0, 0.2, 0.3, 0.7, 1.0], 6)])
         p = np.concatenate([rng.uniform(0, 2, 2000), np.tile([0.0, 0.5, 0.8, 1.0, 0.3, 7.0], 5)])
         for vi, pi in zip(v, p):

@@ -58,6 +58,14 @@ def local_wear_nb(
     sample_zone = np.full(n_rows, -1, dtype=np.int8)
     inv_h = 1.0 / hardness
     n_pcells = table.shape[1]
+    strip_factor = np.empty(ny)  # a_j / a = sqrt(1 - (y_j / b)^2) at the strip centres
+    for j in range(ny):
+        eta_j = -1.0 + (2.0 * j + 1.0) / ny
+        strip_factor[j] = math.sqrt(1.0 - eta_j * eta_j)
+    cell_factor = np.empty(nx)  # sqrt(1 - (x_c / a_j)^2) at the cell centres
+    for c in range(nx):
+        xi_c = 1.0 - (2.0 * c + 1.0) / nx
+        cell_factor[c] = math.sqrt(1.0 - xi_c * xi_c)
     zone_cell = table.ravel()  # lookup cell (v cell * n_pcells + p cell) -> zone
     k_cell = np.empty(zone_cell.size)
     for c in range(zone_cell.size):
@@ -91,14 +99,12 @@ def local_wear_nb(
             sample_total = 0.0
             p_hertz = 1.5 * N[i] / (math.pi * a[i] * b[i])  # Hertz peak pressure 3N/(2 pi a b) (geometry.md)
             for j in range(ny):
-                yj = -b[i] + (j + 0.5) * dy
-                aj = a[i] * math.sqrt(1.0 - (yj / b[i]) ** 2)
-                dx = 2.0 * aj / nx
-                # Hertz pressure at the cell centres x_c = a_j - (c + 1/2) dx (FASTSIM's cell order):
-                # p = p0 sqrt(1 - x^2/a^2 - y^2/b^2) = p0 sqrt(a_j^2 - x_c^2) / a
+                dx = 2.0 * a[i] * strip_factor[j] / nx
+                # Hertz pressure at the cell centres x_c = a_j (1 - (2c + 1)/nx) (FASTSIM's cell order):
+                # p = p0 sqrt(1 - x^2/a^2 - y^2/b^2) = p0 sqrt(1 - (y/b)^2) sqrt(1 - (x_c/a_j)^2), separable
+                p_strip = p_hertz * strip_factor[j]
                 for c in range(nx):
-                    xc = aj - (c + 0.5) * dx
-                    press[c] = p_hertz * math.sqrt(max(aj * aj - xc * xc, 0.0)) / a[i]
+                    press[c] = p_strip * cell_factor[c]
                 # zone of every cell from (w, p / H) through the map's cell table (same rule as
                 # zone_lookup_nb), written break by break so that the loops over the cells vectorise;
                 # cells in adhesion have w = 0 and contribute nothing whatever their zone.

@@ -147,12 +147,24 @@ class WearMap:
         )
         # Fast lookup (zone_lookup_nb): the finite breakpoints in v and p/H cut the quadrant into cells
         # (open spans, 2 m, and the breakpoints themselves, 2 m + 1); ``table`` holds each cell's zone.
-        self.v_breaks = _breaks([z.v for z in zones])
-        self.p_breaks = _breaks([z.p_over_h for z in zones])
-        self.table = np.empty((2 * self.v_breaks.size + 1, 2 * self.p_breaks.size + 1), dtype=np.int64)
-        for iv, v in enumerate(_representatives(self.v_breaks)):
-            for ip, q in enumerate(_representatives(self.p_breaks)):
-                self.table[iv, ip] = zone_index_nb(v, q, self.bounds, self.closed)
+        v_breaks = _breaks([z.v for z in zones])
+        p_breaks = _breaks([z.p_over_h for z in zones])
+        table = self._cell_table(v_breaks, p_breaks)
+        # Drop the breakpoints across which no zone changes (e.g. v = 0, p/H = 0): fewer comparisons per cell.
+        keep_v = [m for m in range(v_breaks.size) if not (table[2 * m] == table[2 * m + 1]).all()
+                  or not (table[2 * m + 1] == table[2 * m + 2]).all()]  # fmt: skip
+        keep_p = [m for m in range(p_breaks.size) if not (table[:, 2 * m] == table[:, 2 * m + 1]).all()
+                  or not (table[:, 2 * m + 1] == table[:, 2 * m + 2]).all()]  # fmt: skip
+        self.v_breaks = v_breaks[keep_v]
+        self.p_breaks = p_breaks[keep_p]
+        self.table = self._cell_table(self.v_breaks, self.p_breaks)
+
+    def _cell_table(self, v_breaks: np.ndarray, p_breaks: np.ndarray) -> np.ndarray:
+        table = np.empty((2 * v_breaks.size + 1, 2 * p_breaks.size + 1), dtype=np.int64)
+        for iv, v in enumerate(_representatives(v_breaks)):
+            for ip, q in enumerate(_representatives(p_breaks)):
+                table[iv, ip] = zone_index_nb(v, q, self.bounds, self.closed)
+        return table
 
     @property
     def names(self) -> list[str]:
@@ -209,6 +221,8 @@ def _breaks(intervals: list[Interval]) -> np.ndarray:
 
 def _representatives(breaks: np.ndarray) -> list[float]:
     """One value per lookup cell: below the first break, each break, each span between, beyond the last."""
+    if breaks.size == 0:
+        return [0.0]
     reps = [max(0.0, float(breaks[0]) - 1.0)]
     for m, b in enumerate(breaks):
         reps.append(float(b))
