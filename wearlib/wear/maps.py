@@ -308,7 +308,9 @@ def wear_map_from_config(cfg: Mapping[str, Any], where: str = "wear.map") -> Wea
         missing = sorted(_ZONE_KEYS - set(zc))
         extra = sorted(set(zc) - _ZONE_KEYS)
         if missing or extra:
-            raise WearMapError(f"{here}: missing key(s) {missing}, unknown key(s) {extra}; expected {sorted(_ZONE_KEYS)}")
+            raise WearMapError(
+                f"{here}: missing key(s) {missing}, unknown key(s) {extra}; expected {sorted(_ZONE_KEYS)}"
+            )
         name = zc["name"]
         if not isinstance(name, str) or not name.strip():
             raise WearMapError(f"{here}.name: {name!r}; expected a non-empty text")
