@@ -31,8 +31,11 @@ def main() -> None:
     res = simulate(vehicle, track, wheel, rail, contact=table, output_rate_hz=rate)
     wall = time.perf_counter() - t0
     sim = res.info["simulated_s"]
-    print(f"reference mission: {track.length / 1000:.1f} km, {sim:.0f} s of running, dt = {res.info['dt_s'] * 1e3:.3f} ms, "
-          f"output {rate:.0f} Hz, {len(res.contacts)} contact rows")
+    info = res.info
+    print(f"reference mission: {track.length / 1000:.1f} km, {sim:.0f} s of running, {info['n_steps']} RK4 steps, "
+          f"speed-adapted step (|lambda| dt <= 1.3, lambda = {info['stiffest_eigenvalue_1ps']:.0f} 1/s at "
+          f"{info['at_speed_mps']:.1f} m/s), mean dt = {info['mean_dt_s'] * 1e3:.3f} ms, output {rate:.0f} Hz, "
+          f"{len(res.contacts)} contact rows")
     print(f"  numba run: {res.info['wall_s']:.1f} s wall -> {sim / res.info['wall_s']:.1f} x real time "
           f"(target >= 10 x, i.e. <= {sim / 10:.0f} s)")
     print(f"  whole simulate() call: {wall:.1f} s wall -> {sim / wall:.1f} x real time")

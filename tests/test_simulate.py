@@ -114,8 +114,10 @@ def test_r2000_no_flange_contact(setup):
     assert not _flange(res.contacts).any()
 
 
-def _averages(res) -> pd.DataFrame:
-    c, _ = _steady(res)
+def _averages(res, fraction: float = 0.35) -> pd.DataFrame:
+    """Per wheel: mean N and the N-weighted means of the creepages and the contact position over the last
+    ``fraction`` of the run (1.0: the whole run, entry transition included)."""
+    c, _ = _steady(res, fraction)
     c = c.assign(wN=c["N"])
     g = c.groupby(["wheelset", "side"])
     out = pd.DataFrame({"N": g["N"].mean()})
@@ -136,7 +138,7 @@ def test_step_halving_changes_curve_averages_below_1_percent(setup, r300):
     n = round(0.01 / r300.info["mean_dt_s"])
     assert n * r300.info["mean_dt_s"] == pytest.approx(0.01)
     half = _run(setup, _curve(300.0), output_rate_hz=100.0, dt=0.01 / (2 * n))
-    rel = _relative_change(_averages(r300), _averages(half))
+    rel = _relative_change(_averages(r300, 1.0), _averages(half, 1.0))
     assert rel.to_numpy().max() < 0.01, rel
 
 
