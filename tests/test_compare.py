@@ -79,3 +79,11 @@ def test_bad_arguments():
         compare_strategies(_series(), PROFILE_Y, strategies=["global", "local-five"])
     with pytest.raises(WearError, match="wheel 'ws2_left' has no contacts"):
         compare_strategies(_series().iloc[:5], PROFILE_Y, strategies=["global", "local-three"], wheel="ws2_left")
+
+
+def test_series_per_sample(comparison):
+    series = comparison.series
+    assert len(series) == N_STEPS and list(series.columns[:3]) == ["t", "s", "n_patches"]
+    assert series["n_patches"].iloc[JUMP] == 2 and series["n_patches"].drop(JUMP).eq(1).all()
+    for s, res in comparison.results.items():
+        assert series[s].sum() == pytest.approx(res.volume["ws1_left"], rel=1e-12)

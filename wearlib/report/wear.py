@@ -43,8 +43,9 @@ def _save(fig: plt.Figure, path: str | os.PathLike[str]) -> Path:
 
 def _overlay(comparison, strategies: Sequence[str], title: str, path, peaks: bool) -> Path:
     y_mm = comparison.depth["y_mm"].to_numpy()
-    fig = plt.figure(figsize=(11, 7.5))
-    grid = fig.add_gridspec(2, 2, height_ratios=[1.2, 1.0])
+    fig = plt.figure(figsize=(11, 10.5 if peaks else 7.5))
+    rows = 3 if peaks else 2
+    grid = fig.add_gridspec(rows, 2, height_ratios=[1.2, 1.0, 1.0][:rows])
     axes = [fig.add_subplot(grid[0, :]), fig.add_subplot(grid[1, 0]), fig.add_subplot(grid[1, 1])]
     windows = [None, FLANGE_MM, TREAD_MM]
     names = ["whole profile", "flange", "tread"]
@@ -65,15 +66,38 @@ def _overlay(comparison, strategies: Sequence[str], title: str, path, peaks: boo
         ax.set_ylabel("wear depth normal to profile (mm)")
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
-    if peaks and len(comparison.peaks):
-        own = comparison.peaks[comparison.peaks["wheel"] == comparison.wheel]
-        note = (f"global per-sample peaks (> 5 x running median) on {comparison.wheel}: {len(own)}, "
-                f"of which at a patch-count change: {int(own['patches_changed'].sum())}, "
-                f"with a local peak too: {int(own['local_peak'].sum())}")  # fmt: skip
-        fig.text(0.01, 0.005, note, fontsize=8)
+    if peaks:
+        _peak_panel(fig.add_subplot(grid[2, :]), comparison, strategies)
     fig.suptitle(title)
-    fig.tight_layout(rect=(0, 0.02, 1, 0.97))
+    fig.tight_layout(rect=(0, 0, 1, 0.97))
     return _save(fig, path)
+
+
+def _peak_panel(ax, comparison, strategies: Sequence[str]) -> None:
+    """Per-sample wheel wear along the track, the global peaks (> 5 x running median) and patch-count changes."""
+    series = comparison.series
+    s_km = series["s"].to_numpy() / 1e3
+    for s in strategies:
+        v = series[s].to_numpy() * 1e9  # mm^3
+        ax.plot(s_km, np.where(v > 0, v, np.nan), label=f"{s}, per sample", lw=0.8, **{
+            k: val for k, val in _STYLE.get(s, {}).items() if k == "color"})  # fmt: skip
+    own = comparison.peaks[comparison.peaks["wheel"] == comparison.wheel]
+    if len(own):
+        ax.plot(own["s"] / 1e3, own["global_m3"] * 1e9, "o", mfc="none", color="black", ms=7,
+                label=f"global peaks: {len(own)} (at a patch-count change: {int(own['patches_changed'].sum())}, "
+                      f"local peak too: {int(own['local_peak'].sum())})")  # fmt: skip
+    changes = np.flatnonzero(np.diff(series["n_patches"].to_numpy()) != 0)
+    for k in changes[:200]:
+        ax.axvline(s_km[k + 1], color="tab:gray", lw=0.4, alpha=0.5)
+    ax.set_yscale("log")
+    top = max((float(np.nanmax(series[s].to_numpy())) for s in strategies), default=0.0) * 1e9
+    if top > 0:
+        ax.set_ylim(top * 1e-6, top * 3.0)  # six decades below the largest sample
+    ax.set_xlabel(f"track position s (km); grey lines: contact patch count changes ({changes.size})")
+    ax.set_ylabel("wheel wear volume per sample (mm^3)")
+    ax.set_title(f"per-sample wear of {comparison.wheel}")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
 
 
 def plot_global_vs_local(comparison, path: str | os.PathLike[str]) -> Path:

@@ -36,6 +36,7 @@ class Comparison:
     areas: pd.DataFrame  # index strategy: area_m2, volume_m3, area_relative, volume_relative, seconds
     peaks: pd.DataFrame  # see global_peaks
     reference: str
+    series: pd.DataFrame  # per time sample of ``wheel``: t, s, n_patches, then wheel volume (m^3) per strategy
 
     @property
     def grid(self) -> np.ndarray:
@@ -160,7 +161,15 @@ def compare_strategies(
         peaks = global_peaks(frame, results["global"], ref, factor=peak_factor, window=peak_window)
     else:
         peaks = global_peaks(frame, ref, ref, factor=peak_factor, window=peak_window).iloc[:0]
-    return Comparison(wheel=wheel, results=results, depth=depth, areas=areas, peaks=peaks, reference=reference)
+    series = None
+    for s, res in results.items():
+        per = _per_wheel_time(frame, res.sample_volume)
+        per = per[per["wheel"] == wheel].reset_index(drop=True)
+        if series is None:
+            series = per[["t", "s", "n_patches"]].copy()
+        series[s] = per["volume"].to_numpy()
+    return Comparison(wheel=wheel, results=results, depth=depth, areas=areas, peaks=peaks, reference=reference,
+                      series=series)  # fmt: skip
 
 
 def _write_csv(frame: pd.DataFrame, path: str | os.PathLike[str], header: str, index: bool) -> None:
