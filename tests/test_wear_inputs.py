@@ -81,3 +81,12 @@ def test_bad_config_reaches_user():
 
     with pytest.raises(WearConfigError, match="wear.mu"):
         compute_wear(uniform_contacts(1), "global", PROFILE_Y, {"mu": -0.3})
+
+
+def test_parquet_path_is_read(tmp_path):
+    path = tmp_path / "contacts.parquet"
+    df = uniform_contacts(3, xi=2e-3, phi=0.3)
+    write_contacts(df, path)
+    from_file = compute_wear(path, "local-linear", PROFILE_Y)
+    from_frame = compute_wear(df, "local-linear", PROFILE_Y)
+    np.testing.assert_array_equal(from_file.depth.to_numpy(), from_frame.depth.to_numpy())
