@@ -23,11 +23,11 @@ seizure  1.00e-2     p >= 0.8 H (any v)
 Boundaries: v = 0.2 m/s and v = 0.7 m/s both belong to ``severe`` (the paper's "0.2 < v < 0.7" with the
 issue's inclusive reading), p = 0.8 H belongs to ``seizure``.
 
-Meaning of k (see docs/wear.md): k is the KTH coefficient of the *total* Archard volume
-V = k N d / H (wheel + rail); the wheel receives ``wheel_share`` of it (default 0.5), which is exactly the
-paper's k/2 in eqs. (1) and (3). The paper notes that coefficients entered in SIMPACK must be doubled with
-respect to the KTH values because SIMPACK spreads the volume 50/50 itself; here the KTH values are used as
-they are, with the split applied once, so they are not doubled.
+Meaning of k (see docs/wear.md): k is the coefficient of the *total* Archard volume V = k N d / H (wheel +
+rail); the wheel receives ``wheel_share`` of it (default 0.5), which is exactly the paper's k/2 in eqs. (1)
+and (3) with Table 1's values, applied once and not doubled. Single-body (pin-on-disc style) coefficients k1,
+for which the wheel alone loses k1 N d / H (the reading behind the paper's remark that SIMPACK needs doubled
+KTH values), go into a user map as 2 k1; a SIMPACK model's (doubled) coefficients go in unchanged.
 """
 
 from __future__ import annotations
