@@ -197,6 +197,13 @@ def test_outputs_follow_the_contacts_schema_and_round_trip(setup, r300, tmp_path
     assert {"t", "s", "ws1_y", "ws1_aoa", "carbody_roll"} <= set(states.columns)
 
 
+def test_contact_table_of_another_wheel_radius_is_refused(setup):
+    vehicle, wheel, rail, table = setup
+    other = contact_table(wheel, rail, wheel_radius=0.46, shifts=np.linspace(-0.01, 0.01, 201))
+    with pytest.raises(ValueError, match="wheel radius"):
+        simulate(vehicle, straight(50.0, 20.0), wheel, rail, contact=other)
+
+
 def test_bad_arguments(setup):
     with pytest.raises(ValueError, match="output_rate_hz"):
         _run(setup, straight(50.0, 20.0), output_rate_hz=0.0)

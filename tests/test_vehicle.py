@@ -119,3 +119,11 @@ def test_hertz_table_matches_exact_hertz():
         s = (N / (estar * (A + B))) ** (1 / 3)
         assert a_h * s == pytest.approx(a, rel=2e-4) and b_h * s == pytest.approx(b, rel=2e-4)
         assert k_h * estar / np.sqrt(A + B) == pytest.approx(hertz_stiffness_nb(A, B, estar), rel=2e-4)
+
+
+def test_second_vehicle_manchester_coach():
+    """The Manchester benchmark coach in the same format: its static wheel load is the 54.5 kN that the
+    reference material derives from the benchmark's masses (reference/manchester_vehicle1.md)."""
+    v = load_vehicle(ROOT / "config" / "vehicles" / "manchester_coach.yaml")
+    assert v.static_wheel_load == pytest.approx(54.5e3, rel=0.002)
+    assert v.bogie_pivot_distance == pytest.approx(19.0) and v.bogie_wheelbase == pytest.approx(2.56)

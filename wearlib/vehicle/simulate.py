@@ -172,6 +172,12 @@ def prepare(vehicle: Vehicle, track, wheel, rail, contact: Any = None, *, nadal_
         opts = dict(contact or {})
         opts.setdefault("wheel_radius", vehicle.wheel_radius)
         table = contact_table(wheel, rail, **opts)
+    r_minus_z = np.asarray(table["r"], float) - np.asarray(table["z_wheel"], float)
+    r0_table = float(np.median(r_minus_z))
+    if abs(r0_table - vehicle.wheel_radius) > 1e-6:
+        raise ValueError(f"simulate: the contact table was computed for a wheel radius of {r0_table:.4f} m, the "
+                         f"vehicle's is {vehicle.wheel_radius:.4f} m (geometry.wheel_radius_m); recompute the "
+                         "table with contact_table(..., wheel_radius=vehicle.wheel_radius)")
     arrays = contact_table_arrays(table, max_patches=2)
     ct, cex, roll, dz, u0, du = prepare_contact(arrays)
     gamma, y_steep = _flange_geometry(wheel)
@@ -269,7 +275,7 @@ def simulate(vehicle: Vehicle, track, wheel, rail, *, contact: Any = None, outpu
                                                   *prep.args(), out_t, out_x, out_d, out_w)
     wall = time.perf_counter() - t0
     if st != m.ST_OK:
-        s_fail = float(out_x[n_out - 1, m.I_S]) if n_out else s_start
+        s_fail = float(track.position_at(min(track.time_at(s_start) + float(t_stop), track.duration)))
         raise SimulationError(_STATUS_TEXT.get(st, f"status {st}"), float(t_stop), s_fail,
                               None if bw < 0 else bw + 1, None if bs < 0 else ("left", "right")[bs])
     out_t, out_x, out_d, out_w = out_t[:n_out], out_x[:n_out], out_d[:n_out], out_w[:n_out]
