@@ -176,6 +176,24 @@ def test_derailment_stops_with_time_position_and_wheel(setup):
     assert exc.value.wheelset in (1, 2, 3, 4) and exc.value.s > 0.0
 
 
+def test_nadal_limit_formula():
+    from wearlib.vehicle.simulate import nadal_limit
+
+    # EN 14363 / UIC 518 flange-climbing limit Y/Q = 1.2 corresponds to a 70 deg flange and mu = 0.36
+    assert nadal_limit(np.radians(70.0), 0.36) == pytest.approx(1.20, abs=0.005)
+    assert nadal_limit(np.radians(70.0), 0.0) == pytest.approx(np.tan(np.radians(70.0)))
+
+
+def test_nadal_exceedance_stops_the_run(setup):
+    """With mu = 1 the Nadal limit of the S1002 flange drops to 0.47; a sharp curve at speed exceeds it on the
+    leading outer wheel (Y/Q ~ 0.55 at mu = 0.3 already)."""
+    vehicle, wheel, rail, table = setup
+    track = constant_curve(150.0, 100.0, speed=90 / 3.6, cant=0.0, run_in=10.0, transition=40.0)
+    with pytest.raises(SimulationError, match="Nadal") as exc:
+        simulate(vehicle.replace(friction=1.0), track, wheel, rail, contact=table)
+    assert exc.value.wheelset == 1 and exc.value.side == "right"
+
+
 def test_too_large_step_is_refused(setup):
     """RK4 with |lambda_max| dt beyond its stability limit would chatter (bounded by creep saturation, so not
     always NaN): refused before the run, naming the eigenvalue."""
