@@ -47,6 +47,15 @@ def main(argv: list[str] | None = None) -> int:
             rates[strategy, what] = (n / wall, n / cpu)
             print(f"{strategy:12s} {what:12s} {n:,d} samples: wall {wall:7.3f} s = {n / wall:11,.0f}/s; "
                   f"cpu {cpu:7.3f} s = {n / cpu:11,.0f}/s (target >= {target:,d}/s, one thread)")  # fmt: skip
+    from wearlib.contact.fastsim import fastsim_batch
+
+    cols = [contacts[c].to_numpy() for c in ("a", "b", "xi", "eta", "phi", "N")]
+    mu, V = np.full(n, cfg["mu"]), contacts["V"].to_numpy()
+    fastsim_batch(*[c[:100] for c in cols], mu[:100], V[:100], G=cfg["G_pa"], nu=cfg["nu"])
+    _, wall, cpu = _timed(lambda: fastsim_batch(*cols, mu, V, G=cfg["G_pa"], nu=cfg["nu"]))
+    print(f"reference: fastsim_batch alone (forces only, 20 x 20, one thread): cpu {cpu:7.3f} s = "
+          f"{n / cpu:11,.0f} patches/s, {cpu / (n / rates['local-three', 'kernel only'][1]):.0%} of the local "
+          f"kernel's time")
     for what in ("compute_wear", "kernel only"):
         g, loc = rates["global", what], rates["local-three", what]
         print(f"local-three / global time ratio ({what}): wall {g[0] / loc[0]:.1f}, cpu {g[1] / loc[1]:.1f} "

@@ -58,6 +58,7 @@ def local_wear_nb(
     sample_zone = np.full(n_rows, -1, dtype=np.int8)
     inv_h = 1.0 / hardness
     n_pcells = table.shape[1]
+    two_np = 2 * n_pcells
     strip_factor = np.empty(ny)  # a_j / a = sqrt(1 - (y_j / b)^2) at the strip centres
     for j in range(ny):
         eta_j = -1.0 + (2.0 * j + 1.0) / ny
@@ -114,12 +115,12 @@ def local_wear_nb(
                     brk = v_breaks[m]
                     for c in range(nx):
                         v = ws[j, c]
-                        cell[c] += n_pcells * (2 * (v > brk) + (v == brk))
+                        cell[c] += two_np if v > brk else (n_pcells if v == brk else 0)
                 for m in range(p_breaks.shape[0]):
                     brk = p_breaks[m]
                     for c in range(nx):
                         q = press[c] * inv_h
-                        cell[c] += 2 * (q > brk) + (q == brk)
+                        cell[c] += 2 if q > brk else (1 if q == brk else 0)
                 strip = 0.0  # sum_i k p w dx / H over the cells (m^2/s)
                 for c in range(nx):
                     # seed paper eqs. (3) and (11): k p u / H with u = w dx / V, times V for a rate
