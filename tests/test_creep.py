@@ -39,9 +39,9 @@ def test_table_matches_direct_fastsim(table):
     scale = MU * N
     err = np.hypot(fx - ref["Fx"], fy - ref["Fy"]) / scale
     # the error measure: tangential force error relative to the saturation force mu N
-    assert np.quantile(err, 0.99) < 0.01, np.quantile(err, 0.99)
-    assert np.mean(err) < 0.003
-    assert np.max(err) < 0.04  # worst cases: very slender ellipses (a/b > 10)
+    assert np.quantile(err, 0.99) < 0.01, np.quantile(err, 0.99)  # measured 0.7 %
+    assert np.mean(err) < 0.002  # measured 0.07 %
+    assert np.max(err) < 0.03  # measured 2.2 %: spin and creepage near the onset of full sliding
 
 
 def test_linear_region_is_kalker(table):

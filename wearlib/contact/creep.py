@@ -15,14 +15,22 @@ the lateral direction is f_y = a^2 phi / (mu p0 L3) = f g). The table holds
 
     Fx / (mu N),  Fy / (mu N),  Mz / (mu N c),   c = sqrt(a b),
 
-over log10(g), tau(n_x), tau(n_y) and tau(f), with the axis map tau(n) = n / (|n| + 1) (fine near zero where
-the forces are linear, coarse in saturation), interpolated multilinearly. Symmetries of FASTSIM halve the table
-twice: xi -> -xi flips Fx only (mirror y -> -y of the x-traction); (eta, phi) -> -(eta, phi) flips Fy and Mz.
-Beyond the table's edge (|n| > n_max, deep in full sliding) all three creepages are scaled down together,
-which keeps their ratios and hence the full-sliding force direction.
+over log10(g) (49 nodes, 0.063 ... 15.8, clamped outside) and the normalised creepages in polar form: the
+magnitude r = |(n_x, n_y, f)| mapped to tau = r / (r + 1) (41 nodes; tau = 1 is full sliding, evaluated at
+r = 1e5), the angle alpha = atan2(n_y, n_x) in [0, pi/2] (17 nodes) and the spin angle
+beta = atan2(f, hypot(n_x, n_y)) in [-pi/2, pi/2] (49 nodes), interpolated multilinearly. Polar axes follow
+the physics: at fixed direction the force rises linearly and saturates smoothly in tau; in saturation it
+depends on the direction only. Symmetries of FASTSIM fold the table: xi -> -xi flips Fx only (mirror
+y -> -y of the x-traction); (eta, phi) -> -(eta, phi) flips Fy and Mz.
+
+Accuracy (tests/test_creep.py, 4000 random tread and flange patches of wheel-rail contacts): the tangential
+force error relative to mu N is 0.07 % on average, 0.7 % at the 99th percentile and at most about 2 % (0.35 %
+of the patches exceed 1 %: combined spin and creepage near the onset of full sliding, where FASTSIM's 20 x 20
+result has kinks that multilinear interpolation smooths).
 
 The table is built once per (nx, ny, bound) and cached in memory and on disk (``$WEARLIB_CACHE`` or
-``~/.cache/wearlib``; the file carries a format version and is rebuilt if it does not match). Its error
+``~/.cache/wearlib``; the file carries a format version, its axes and a fingerprint of direct FASTSIM results
+at a few patches, and is rebuilt if any differs, e.g. after a change of wearlib.contact.fastsim). Its error
 against direct FASTSIM on the same grid is tested (tests/test_creep.py) to be below 1 % of mu N.
 """
 
