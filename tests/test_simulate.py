@@ -62,6 +62,13 @@ def test_straight_120_kmh_decays(setup):
     for i in range(1, 5):
         assert np.max(np.abs(st.loc[late, f"ws{i}_y"])) < 2e-4  # from 2 mm to < 0.2 mm: the motion decays
     assert not _flange(c[c["t"] > 1.0]).any()
+    # settled on tangent track: every wheel carries M g / 8 and rolls without longitudinal creep
+    vehicle = setup[0]
+    for i in range(1, 5):
+        for side in ("left", "right"):
+            q = st.loc[late, f"ws{i}_{side}_Q"]
+            assert np.allclose(q, vehicle.total_mass * G / 8.0, rtol=2e-3)
+    assert np.max(np.abs(c.loc[c["t"] > 4.0, "xi"])) < 2e-5
 
 
 def test_linear_critical_speed_exceeds_132_kmh(setup):
