@@ -20,7 +20,7 @@ import pandas as pd
 
 from wearlib._io import atomic_output
 from wearlib.contacts import read_contacts, validate_contacts
-from wearlib.wear.archard import STRATEGIES, WearError, WearResult, compute_wear, wheel_name
+from wearlib.wear.archard import STRATEGIES, WearError, WearResult, compute_wear
 from wearlib.wear.config import WearConfig, wear_config
 
 __all__ = ["Comparison", "compare_strategies", "global_peaks", "write_comparison"]
@@ -46,7 +46,7 @@ class Comparison:
 def _per_wheel_time(contacts: pd.DataFrame, sample_volume: np.ndarray) -> pd.DataFrame:
     frame = pd.DataFrame(
         {
-            "wheel": [wheel_name(ws, sd) for ws, sd in zip(contacts["wheelset"], contacts["side"])],
+            "wheel": ("ws" + contacts["wheelset"].astype(str) + "_" + contacts["side"].astype(str)).to_numpy(),
             "t": contacts["t"].to_numpy(),
             "s": contacts["s"].to_numpy(),
             "volume": sample_volume,
