@@ -89,3 +89,20 @@ def test_config_reaches_fastsim():
     coarse = compute_wear(df, "local-three", PROFILE_Y, {"nx": 10, "ny": 10}).volume.iloc[0]
     fine = compute_wear(df, "local-three", PROFILE_Y, {"nx": 40, "ny": 40}).volume.iloc[0]
     assert coarse == pytest.approx(fine, rel=0.1) and coarse != fine
+
+
+def test_pure_spin_slides_locally_not_globally():
+    """Spin alone: the rigid slip V phi (-y, x) averages to zero over the patch, so the global method (patch-mean
+    slip) sees no sliding, while the local cells slide and wear; the spin option of the global method counts it."""
+    df = uniform_contacts(1, V=20.0, phi=2.0)
+    assert compute_wear(df, "global", PROFILE_Y).volume.iloc[0] == 0.0
+    with_spin = compute_wear(df, "global", PROFILE_Y, {"global_slip": "creepage_and_spin"}).volume.iloc[0]
+    local = compute_wear(df, "local-three", PROFILE_Y).volume.iloc[0]
+    assert local > 0.0 and with_spin > 0.0
+
+
+def test_traction_bound_option_reaches_fastsim():
+    df = uniform_contacts(1, V=20.0, xi=3e-3)
+    parabolic = compute_wear(df, "local-three", PROFILE_Y).volume.iloc[0]
+    elliptic = compute_wear(df, "local-three", PROFILE_Y, {"bound": "elliptic"}).volume.iloc[0]
+    assert parabolic > 0 and elliptic > 0 and abs(elliptic / parabolic - 1) > 1e-3
