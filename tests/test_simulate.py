@@ -222,6 +222,13 @@ def test_outputs_follow_the_contacts_schema_and_round_trip(setup, r300, tmp_path
     assert {"t", "s", "ws1_y", "ws1_aoa", "carbody_roll"} <= set(states.columns)
 
 
+def test_contact_options_instead_of_a_table(setup):
+    vehicle, wheel, rail, _ = setup
+    res = simulate(vehicle, straight(40.0, 20.0), wheel, rail, output_rate_hz=20.0,
+                   contact={"shifts": np.linspace(-0.015, 0.015, 301)})
+    assert len(res.contacts) > 0 and res.info["simulated_s"] == pytest.approx(2.0)
+
+
 def test_contact_table_of_another_wheel_radius_is_refused(setup):
     vehicle, wheel, rail, table = setup
     other = contact_table(wheel, rail, wheel_radius=0.46, shifts=np.linspace(-0.01, 0.01, 201))

@@ -207,7 +207,7 @@ def _lookup_many(data, axes, kal, a, b, xi, eta, phi, N, mu, G, out):
 
 
 def _build(nx: int, ny: int, bound: str) -> np.ndarray:
-    from wearlib.contact.fastsim import FLEX_THREE, bound_code, fastsim_batch  # noqa: F401
+    from wearlib.contact.fastsim import fastsim_batch
     from wearlib.contact.kalker import kalker_coefficients
 
     axes = _axes()

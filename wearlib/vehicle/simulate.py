@@ -292,7 +292,6 @@ def simulate(vehicle: Vehicle, track, wheel, rail, *, contact: Any = None, outpu
 
 def _contacts_frame(t, x, d, prep: Prepared, track, t_out: float) -> pd.DataFrame:
     body_x = prep.model.body_x
-    n = t.size
     active = d[..., m.D_ACTIVE] > 0.0  # (n, 4, 2, 2)
     # patch number: field side first among the active patches of the wheel (slot 0 before slot 1)
     patch_no = np.cumsum(active, axis=-1) - 1
@@ -323,7 +322,6 @@ def _contacts_frame(t, x, d, prep: Prepared, track, t_out: float) -> pd.DataFram
         "Fy": sel[:, m.D_FY],
         "Mz": sel[:, m.D_MZ],
     })
-    del n
     return df
 
 
