@@ -155,6 +155,7 @@ def test_full_run_outputs_are_valid(tiny_run):
     assert len(contacts0) > 0 and contacts0["N"].gt(0).any()
     assert set(contacts0["wheelset"]) >= {1}
     assert len(load_contact_table(res / "initial" / "contact_table.parquet")) > 0
+    assert json.loads((res / "initial" / "simulation.json").read_text())["status"] == "ok"
     for s in STRATEGIES:
         assert not (res / s / "iter_000" / "contacts.parquet").exists()
     previous_distance = 0.0
@@ -165,6 +166,8 @@ def test_full_run_outputs_are_valid(tiny_run):
             if i > 0:
                 read_contacts(d / "contacts.parquet")
                 load_contact_table(d / "contact_table.parquet")
+                sim = json.loads((d / "simulation.json").read_text())
+                assert sim["status"] in ("ok", "carried", "failed")
             wear = read_wear(d / "wear.csv")
             assert wear is not None
             json.loads((d / "wear_stats.json").read_text())

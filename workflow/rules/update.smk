@@ -10,11 +10,14 @@ rule update:
         stats=f"{ITER}/wear_stats.json",
         simulation=lambda w: f"{simulation_dir(w.strategy, int(w.iteration))}/simulation.json",
         table=lambda w: f"{simulation_dir(w.strategy, int(w.iteration))}/contact_table.parquet",
+        rail=f"{INITIAL}/rail.csv",
+        vehicle=config["vehicle"],
     output:
         profile=f"{ITER}/profile_worn.csv",
         metrics=f"{ITER}/metrics.json",
     params:
         update_cfg=config["update"],
+        contact=config["contact"],
         iteration=lambda w: int(w.iteration),
         max_iterations=N_ITERATIONS,
     log:

@@ -95,6 +95,24 @@ def carry_forward(src: str | os.PathLike[str], dst: str | os.PathLike[str], log:
     log.info("carried forward %s -> %s", src, dst)
 
 
+def build_contact_table(wheel: Any, rail: Any, contact: dict, wheel_radius: float) -> Any:
+    """wearlib.contact.geometry.contact_table with the campaign's `contact` config section (SI keys)."""
+    import numpy as np
+
+    from wearlib.contact.geometry import contact_table
+
+    n = int(round((contact["shift_max_m"] - contact["shift_min_m"]) / contact["shift_step_m"])) + 1
+    return contact_table(
+        wheel,
+        rail,
+        gauge=contact["gauge_m"],
+        flange_back_distance=contact["flange_back_distance_m"],
+        inclination=contact["rail_inclination"],
+        shifts=np.linspace(contact["shift_min_m"], contact["shift_max_m"], n),
+        wheel_radius=wheel_radius,
+    )
+
+
 def write_table_atomic(frame: Any, path: str | os.PathLike[str]) -> None:
     """Write a pandas DataFrame as CSV atomically (deterministic float formatting)."""
     with atomic_output(path) as tmp:
