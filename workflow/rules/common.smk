@@ -23,7 +23,7 @@ ITERATIONS = [f"{i:03d}" for i in range(N_ITERATIONS)]
 INITIAL = f"{RESULTS}/initial"
 LOGS = f"{RESULTS}/logs"
 BENCH = f"{RESULTS}/benchmarks"
-ITER = RESULTS + "/{strategy}/iter_{iteration}"
+ITER = f"{RESULTS}/{{strategy}}/iter_{{iteration}}"
 
 if len(set(STRATEGIES)) != len(STRATEGIES):
     raise ValueError(f"config 'strategies': each strategy may appear once, got {STRATEGIES}")
@@ -56,8 +56,8 @@ def wheel_profile_of(strategy: str, iteration: int) -> str:
 def parse_simdir(simdir: str) -> tuple[str | None, int]:
     if simdir == "initial":
         return None, 0
-    strategy, it = simdir.rsplit("/iter_", 1)
-    return strategy, int(it)
+    m = re.fullmatch(r"(.+)/iter_(\d{3})", simdir)
+    return m.group(1), int(m.group(2))
 
 
 def previous_of_simdir(wildcards, name: str) -> dict:
@@ -98,11 +98,11 @@ def profile_source_files() -> dict:
 
 
 def log_of(rule: str, *parts: str) -> str:
-    return f"{LOGS}/{rule}/" + "/".join(parts) + ".log"
+    return f"{LOGS}/{rule}/{'/'.join(parts)}.log"
 
 
 def bench_of(rule: str, *parts: str) -> str:
-    return f"{BENCH}/{rule}/" + "/".join(parts) + ".tsv"
+    return f"{BENCH}/{rule}/{'/'.join(parts)}.tsv"
 
 
 def all_metrics() -> list[str]:
