@@ -79,6 +79,11 @@ K_LAT, K_YAW, K_ROLL = 0, 1, 2
 # contact field indices in the prepared contact array
 F_YW, F_YR, F_YC, F_ZC, F_DELTA, F_R, F_A, F_B, F_GAP = range(9)
 N_FIELDS = 9
+# Lateral relative curvature floor B >= 0.1 A for the Hertz ellipse in the dynamics: on nearly conformal (worn)
+# pairs Hertz with B -> 0 gives patches wider than the rail head (b = 40 mm at 50 kN with the table's own floor
+# B = 0.01 A); 0.1 A caps b / a at about 4.5 (b = 15 mm at 50 kN on a 0.455 m wheel), the width of conformal
+# worn-wheel contacts. A non-Hertzian (equivalent-ellipse) patch would be the proper treatment.
+B_MIN_RATIO = 0.1
 GAP_ABSENT = 1.0e-4  # gap given to a patch at the table end where it is not listed (>= the penetration threshold)
 
 # diagnostics per patch
@@ -540,8 +545,8 @@ def rhs_nb(x, dx, par, minv, J, ke, ce, einfo, bump_elems, bump_d, bump_f, bump_
                     B = geo[j, p, F_B]
                     if not (A > 1e-6):
                         A = 1e-6
-                    if not (B > 1e-6):
-                        B = 1e-6
+                    if not (B > B_MIN_RATIO * A):  # nearly conformal: cap the Hertz width (docs)
+                        B = B_MIN_RATIO * A
                     a_h, b_h, k_h = hertz_eval_nb(ht, A, B)
                     sab = (1.0 / (estar * (A + B))) ** (1.0 / 3.0)
                     sc[3, p] = a_h * sab
