@@ -32,36 +32,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from wearlib.contact.creep import creep_forces_nb
 from wearlib.vehicle.parameters import Vehicle
-
-
-def _drop_stale_numba_cache() -> None:
-    """Numba keys its on-disk cache on the cached function's own source file only: the kernels below inline
-    ``wearlib.contact.creep``, so after a change there the cached machine code would silently run the old
-    creep law. Remember a hash of that file beside the cache and drop this module's cache when it differs
-    (default cache location, __pycache__; with NUMBA_CACHE_DIR set, clear that folder yourself)."""
-    import hashlib
-    from pathlib import Path
-
-    here = Path(__file__).resolve()
-    cache = here.parent / "__pycache__"
-    dep = here.parent.parent / "contact" / "creep.py"
-    try:
-        digest = hashlib.sha256(dep.read_bytes()).hexdigest()
-        stamp = cache / f"{here.stem}.deps.sha256"
-        if stamp.is_file() and stamp.read_text() == digest:
-            return
-        cache.mkdir(exist_ok=True)
-        for f in list(cache.glob(f"{here.stem}.*.nbi")) + list(cache.glob(f"{here.stem}.*.nbc")):
-            f.unlink(missing_ok=True)
-        stamp.write_text(digest)
-    except OSError:
-        pass  # read-only install: nothing cached here either
-
-
-_drop_stale_numba_cache()
-
-from wearlib.contact.creep import creep_forces_nb  # noqa: E402  (after the cache check)
 
 GRAVITY = 9.81
 N_Q = 17
