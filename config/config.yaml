@@ -44,7 +44,7 @@ strategies:
   - local-squared
 
 # Iterations per cascade (simulate -> wear -> update); the DAG is static, a stopped cascade passes through.
-# 6 keeps `make run` under 30 minutes on 2 cores (estimate from the measured iteration 0: docs/workflow.md).
+# 6 iterations: `make run` took about 16 min on 2 cores (measured with longer smoothing; docs/workflow.md).
 max_iterations: 6
 
 # Wear model (mirrors wearlib.wear.config.DEFAULT_WEAR_CONFIG; a test checks they agree).
