@@ -58,8 +58,8 @@ wear:
   ny: 20                     # FASTSIM strips across the patch
   bound: parabolic           # FASTSIM traction bound: parabolic (original) or elliptic
   grid_step_m: 1.0e-4        # lateral grid of the accumulated wheel and rail depth (0.1 mm)
-  rail_grid_min_m: -0.040
-  rail_grid_max_m: 0.040
+  rail_grid_min_m: -0.060   # rail lateral grid (rail profile coordinates): the head is +-37 mm wide, a
+  rail_grid_max_m: 0.060    # gauge-corner patch of a worn pair reaches a few mm beyond its edge
   global_slip: creepage      # global sliding speed: creepage (V sqrt(xi^2+eta^2)) or creepage_and_spin
   map:                       # the paper's Table 1 (KTH map): zones in (sliding speed, pressure / hardness)
     name: KTH (seed paper Table 1)

@@ -38,7 +38,7 @@ def test_user_values_override_defaults_and_map_replaces():
         ({"global_slip": "spin"}, r"wear.global_slip: 'spin'"),
         ({"nu": 0.6}, r"wear.nu: 0.6 is out of range"),
         ({"nu": 0.5}, r"wear.nu: 0.5 is out of range; expected .*in \[0, 0.5\)"),
-        ({"rail_grid_min_m": 0.05}, r"wear.rail_grid_max_m: 0.04 must exceed"),
+        ({"rail_grid_min_m": 0.07}, r"wear.rail_grid_max_m: 0.06 must exceed"),
         ({"map": {"zones": [{"name": "a", "k": 1e-4, "v_m_s": "[0, 1)", "p_over_h": "[0, inf)"}]}},
          r"no zone covers v = 1 m/s"),
     ],

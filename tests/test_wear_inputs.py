@@ -62,7 +62,7 @@ def test_patch_outside_wheel_profile():
 
 
 def test_patch_outside_rail_grid():
-    df = uniform_contacts(2, y_rail=0.039, b=5e-3)
+    df = uniform_contacts(2, y_rail=0.059, b=5e-3)
     with pytest.raises(WearError, match=r"outside the rail grid .*rail_grid_min_m"):
         compute_wear(df, "global", PROFILE_Y)
 

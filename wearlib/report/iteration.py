@@ -239,7 +239,9 @@ def iteration_figure(*, current, new, wear_grid: np.ndarray, wear_depth: Mapping
         removed = (np.asarray(new.y), removed_normal_depth(current, new))
         plot_wear_distribution(b[0], wear_grid, wear_depth, wheelset=1, removed=removed)
         plot_contact_points(b[1], contact_table)
-        plot_rolling_radius_difference(b[2], contact_table, metrics.get("conicity_3mm"))
+        # the contact table drawn here is the current profile's: label it with that profile's conicity
+        plot_rolling_radius_difference(b[2], contact_table,
+                                       metrics.get("conicity_3mm_current", metrics.get("conicity_3mm")))
         plot_metrics_table(fig.add_subplot(grid[2, :]), metrics, update_config)
         if title:
             fig.suptitle(title)

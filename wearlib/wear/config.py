@@ -41,8 +41,9 @@ DEFAULT_WEAR_CONFIG: dict[str, Any] = {
     # Spacing of the lateral grids on which the wheel and rail depths are accumulated (0.1 mm).
     "grid_step_m": 1.0e-4,
     # Lateral range of the rail grid (rail profile coordinates; UIC60 head is 72 mm wide).
-    "rail_grid_min_m": -0.040,
-    "rail_grid_max_m": 0.040,
+    # the rail head is +-37 mm wide as drawn; a gauge-corner patch of a worn pair reaches a few mm beyond
+    "rail_grid_min_m": -0.060,
+    "rail_grid_max_m": 0.060,
     # Sliding speed of the global strategy: "creepage" = V sqrt(xi^2 + eta^2) (the patch-mean rigid slip,
     # no spin); "creepage_and_spin" = V sqrt(xi^2 + eta^2 + phi^2 (a^2 + b^2) / 4), the RMS rigid slip
     # over the ellipse including spin.

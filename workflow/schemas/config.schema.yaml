@@ -144,7 +144,7 @@ properties:
       nu:
         type: number
         minimum: 0
-        maximum: 0.5
+        exclusiveMaximum: 0.5
         default: 0.28
       nx:
         type: integer
@@ -167,12 +167,12 @@ properties:
         type: number
         minimum: -1
         maximum: 1
-        default: -0.040
+        default: -0.060
       rail_grid_max_m:
         type: number
         minimum: -1
         maximum: 1
-        default: 0.040
+        default: 0.060
       global_slip:
         enum: [creepage, creepage_and_spin]
         default: creepage
