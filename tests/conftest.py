@@ -10,6 +10,12 @@ import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
+
+# Property tests draw their examples deterministically (the same examples on every run, so CI cannot flake);
+# no deadline, since the first example of a test may include numba compilation.
+settings.register_profile("wearlib", derandomize=True, deadline=None, print_blob=True)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "wearlib"))
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 REFERENCE_DIR = Path(os.environ.get("WEARLIB_REFERENCE_DIR", REPO_ROOT.parent / "shared" / "reference"))

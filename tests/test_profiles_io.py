@@ -233,7 +233,8 @@ def test_round_trip_is_exact_for_arbitrary_floats(tmp_path_factory):
            st.floats(min_value=-0.06, max_value=-0.02), st.integers(min_value=0, max_value=2**32 - 1))
     def check(weights, start, seed):
         w = np.asarray(weights)
-        y = start + 0.06 * np.cumsum(w) / w.sum()
+        c = np.cumsum(w) - w[0]
+        y = start + 0.06 * c / c[-1]  # always spans 60 mm, a plausible rail width
         z = np.random.default_rng(seed).uniform(0.0, 0.02, y.size)
         p = Profile(y, z, "rail", "rt")
         for ext in (".csv", ".prr"):
