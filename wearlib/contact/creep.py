@@ -106,18 +106,24 @@ def kalker_grid(nu: float, n: int = 1201) -> np.ndarray:
 
 
 @njit(cache=True)
-def kalker_eval_nb(kal: np.ndarray, g: float) -> tuple[float, float, float]:
-    """(C11, C22, C23) interpolated linearly in log10(g) from ``kalker_grid`` (clamped)."""
-    n = kal.shape[0]
-    t = (math.log10(g) - kal[0, 0]) / (kal[1, 0] - kal[0, 0])
+def lerp_uniform3_nb(tab: np.ndarray, x: float) -> tuple[float, float, float]:
+    """Columns 1-3 of ``tab`` (rows (x, c1, c2, c3), x uniformly spaced) interpolated linearly at x (clamped)."""
+    n = tab.shape[0]
+    t = (x - tab[0, 0]) / (tab[1, 0] - tab[0, 0])
     if t < 0.0:
         t = 0.0
     if t > n - 1.0:
         t = n - 1.0
     i = min(int(t), n - 2)
     w = t - i
-    return (kal[i, 1] + w * (kal[i + 1, 1] - kal[i, 1]), kal[i, 2] + w * (kal[i + 1, 2] - kal[i, 2]),
-            kal[i, 3] + w * (kal[i + 1, 3] - kal[i, 3]))
+    return (tab[i, 1] + w * (tab[i + 1, 1] - tab[i, 1]), tab[i, 2] + w * (tab[i + 1, 2] - tab[i, 2]),
+            tab[i, 3] + w * (tab[i + 1, 3] - tab[i, 3]))
+
+
+@njit(cache=True)
+def kalker_eval_nb(kal: np.ndarray, g: float) -> tuple[float, float, float]:
+    """(C11, C22, C23) interpolated linearly in log10(g) from ``kalker_grid`` (clamped)."""
+    return lerp_uniform3_nb(kal, math.log10(g))
 
 
 @njit(cache=True)

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from wearlib.contact.creep import creep_forces_nb
+from wearlib.contact.creep import creep_forces_nb, lerp_uniform3_nb
 from wearlib.vehicle.parameters import Vehicle
 
 GRAVITY = 9.81
@@ -293,17 +293,7 @@ def hertz_table(n: int = 801) -> np.ndarray:
 @njit(cache=True)
 def hertz_eval_nb(ht, A, B):
     """(a_hat, b_hat, K_hat) interpolated at the curvature ratio A/B (clamped to the table)."""
-    x = math.log(A / B)
-    n = ht.shape[0]
-    t = (x - ht[0, 0]) / (ht[1, 0] - ht[0, 0])
-    if t < 0.0:
-        t = 0.0
-    if t > n - 1.0:
-        t = n - 1.0
-    i = min(int(t), n - 2)
-    w = t - i
-    return (ht[i, 1] + w * (ht[i + 1, 1] - ht[i, 1]), ht[i, 2] + w * (ht[i + 1, 2] - ht[i, 2]),
-            ht[i, 3] + w * (ht[i + 1, 3] - ht[i, 3]))
+    return lerp_uniform3_nb(ht, math.log(A / B))
 
 
 @njit(cache=True)
