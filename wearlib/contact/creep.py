@@ -45,7 +45,7 @@ import numpy as np
 from numba import njit, prange
 
 from wearlib._io import atomic_output
-from wearlib.contact.kalker import kalker_coefficients_nb
+from wearlib.contact.kalker import flexibilities_nb, kalker_coefficients_nb
 
 __all__ = [
     "CreepTable",
@@ -136,9 +136,7 @@ def normalised_creepages(a: float, b: float, xi: float, eta: float, phi: float, 
 
 @njit(cache=True)
 def _normalise(a, b, xi, eta, phi, p0, mu, G, c11, c22, c23):
-    L1 = 8.0 * a / (3.0 * c11 * G)  # Kalker (1982); reference/geometry.md
-    L2 = 8.0 * a / (3.0 * c22 * G)
-    L3 = math.pi * a * math.sqrt(a / b) / (4.0 * c23 * G)
+    L1, L2, L3 = flexibilities_nb(a, b, G, c11, c22, c23)  # Kalker (1982); reference/geometry.md
     s = mu * p0
     return a * xi / (s * L1), a * eta / (s * L2), a * b * phi / (s * L3)
 
@@ -214,7 +212,7 @@ def _lookup_many(data, axes, kal, a, b, xi, eta, phi, N, mu, G, out):
 
 def _build(nx: int, ny: int, bound: str) -> np.ndarray:
     from wearlib.contact.fastsim import fastsim_batch
-    from wearlib.contact.kalker import kalker_coefficients
+    from wearlib.contact.kalker import flexibilities
 
     axes = _axes()
     log_g = axes[0] + axes[1] * np.arange(_N_G)
@@ -229,10 +227,7 @@ def _build(nx: int, ny: int, bound: str) -> np.ndarray:
     g = 10.0**G_
     b = np.full(g.shape, _B_REF)
     a = g * _B_REF
-    c11, c22, c23, _ = kalker_coefficients(g, _NU_REF)
-    L1 = 8.0 * a / (3.0 * c11 * _G_REF)
-    L2 = 8.0 * a / (3.0 * c22 * _G_REF)
-    L3 = np.pi * a * np.sqrt(a / b) / (4.0 * c23 * _G_REF)
+    L1, L2, L3 = flexibilities(a, b, _G_REF, _NU_REF)
     p0 = 3.0 * _N_REF / (2.0 * np.pi * a * b)
     s = _MU_REF * p0
     xi = IX * s * L1 / a

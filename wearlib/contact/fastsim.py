@@ -84,7 +84,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from wearlib.contact.kalker import kalker_coefficients_nb
+from wearlib.contact.kalker import flexibilities_nb, kalker_coefficients_nb
 
 __all__ = [
     "FLEX_THREE",
@@ -161,6 +161,23 @@ def equivalent_flexibility_nb(flex_code: int, xi: float, eta: float, phi: float,
 
 
 @njit(cache=True)
+def _grid_pressure_peak_nb(a: float, b: float, N: float, nx: int, ny: int, elliptic: bool) -> float:
+    """Peak p0 of the cell pressure p0 (a_j/a)^k shape(t_i) (k = 2 parabolic, 1 elliptic) whose grid sum of
+    pz dA is exactly N, so that |F| <= mu N holds exactly on the grid."""
+    s_x = 0.0
+    for i in range(nx):
+        t = 1.0 - (2.0 * i + 1.0) / nx
+        s_x += math.sqrt(1.0 - t * t) if elliptic else 1.0 - t * t
+    dy = 2.0 * b / ny
+    s_tot = 0.0
+    for j in range(ny):
+        yb = -1.0 + (j + 0.5) * dy / b
+        rj = 1.0 - yb * yb  # (a_j / a)^2
+        s_tot += (2.0 * a * math.sqrt(rj) / nx) * dy * (math.sqrt(rj) if elliptic else rj)
+    return N / (s_tot * s_x)
+
+
+@njit(cache=True)
 def _patch(a, b, xi, eta, phi, N, mu, G, C11, C22, C23, V, nx, ny, flex_code, bnd_code, store,
            pz, px, py, wx, wy, w, slip):
     """FASTSIM on one ellipse; writes the cell fields only if ``store``. Returns (Fx, Fy, Mz, adhesion)."""
@@ -177,9 +194,7 @@ def _patch(a, b, xi, eta, phi, N, mu, G, C11, C22, C23, V, nx, ny, flex_code, bn
                     slip[j, i] = 0
         return 0.0, 0.0, 0.0, 1.0
     # flexibilities (Kalker 1982; reference/geometry.md)
-    L1 = 8.0 * a / (3.0 * C11 * G)
-    L2 = 8.0 * a / (3.0 * C22 * G)
-    L3 = math.pi * a * math.sqrt(a / b) / (4.0 * C23 * G)
+    L1, L2, L3 = flexibilities_nb(a, b, G, C11, C22, C23)
     Leq = equivalent_flexibility_nb(flex_code, xi, eta, phi, a, b, L1, L2, L3)
     three = flex_code == FLEX_THREE
     elliptic = bnd_code == BOUND_ELLIPTIC
@@ -187,17 +202,8 @@ def _patch(a, b, xi, eta, phi, N, mu, G, C11, C22, C23, V, nx, ny, flex_code, bn
     # sqrt(1 - x^2/a^2 - y^2/b^2), peak 3N/(2 pi a b). The peak is normalised so that the grid sum of
     # pz dA is exactly N (a 1e-4 correction at 40 x 40): then |F| <= mu N holds exactly on the grid.
     # Cell pressure = p0 (a_j/a)^k shape(t_i), t_i = 1 - (2i + 1)/nx, k = 2 (parabolic) or 1 (elliptic).
-    s_x = 0.0
-    for i in range(nx):
-        t = 1.0 - (2.0 * i + 1.0) / nx
-        s_x += math.sqrt(1.0 - t * t) if elliptic else 1.0 - t * t
     dy = 2.0 * b / ny
-    s_tot = 0.0
-    for j in range(ny):
-        yb = -1.0 + (j + 0.5) * dy / b
-        rj = 1.0 - yb * yb  # (a_j / a)^2
-        s_tot += (2.0 * a * math.sqrt(rj) / nx) * dy * (math.sqrt(rj) if elliptic else rj)
-    p0 = N / (s_tot * s_x)
+    p0 = _grid_pressure_peak_nb(a, b, N, nx, ny, elliptic)
     kx = xi / L1
     ky = eta / L2
     kphi = phi / L3
@@ -290,21 +296,10 @@ def _patch_forces(a, b, xi, eta, phi, N, mu, G, C11, C22, C23, nx, ny, bnd_code,
     strips overlap in the CPU instead of one strip's serial chain. ``st``: scratch (10, ny)."""
     if not (a > 0.0 and b > 0.0 and N > 0.0):
         return 0.0, 0.0, 0.0, 1.0
-    L1 = 8.0 * a / (3.0 * C11 * G)
-    L2 = 8.0 * a / (3.0 * C22 * G)
-    L3 = math.pi * a * math.sqrt(a / b) / (4.0 * C23 * G)
+    L1, L2, L3 = flexibilities_nb(a, b, G, C11, C22, C23)
     elliptic = bnd_code == BOUND_ELLIPTIC
-    s_x = 0.0
-    for i in range(nx):
-        t = 1.0 - (2.0 * i + 1.0) / nx
-        s_x += math.sqrt(1.0 - t * t) if elliptic else 1.0 - t * t
     dy = 2.0 * b / ny
-    s_tot = 0.0
-    for j in range(ny):
-        yb = -1.0 + (j + 0.5) * dy / b
-        rj = 1.0 - yb * yb
-        s_tot += (2.0 * a * math.sqrt(rj) / nx) * dy * (math.sqrt(rj) if elliptic else rj)
-    p0 = N / (s_tot * s_x)
+    p0 = _grid_pressure_peak_nb(a, b, N, nx, ny, elliptic)
     kx = xi / L1
     ky = eta / L2
     kphi = phi / L3
