@@ -14,7 +14,8 @@ from wearlib.contacts import CONTACT_COLUMNS, validate_contacts
 from wearlib.profiles import s1002, uic60
 from wearlib.settings import ContactSettings, Materials, SimulationSettings
 from wearlib.track import constant_curve, straight
-from wearlib.vehicle import SimulationError, load_vehicle, read_contacts, simulate, write_simulation
+from wearlib.vehicle import (SimulationError, decimate_states, load_vehicle, read_contacts, simulate,
+                             write_simulation)
 from wearlib.vehicle.analysis import linear_critical_speed
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -330,6 +331,19 @@ def test_outputs_follow_the_contacts_schema_and_round_trip(setup, r300, tmp_path
     assert len(back) == len(c) and np.allclose(back["N"], c["N"]) and np.allclose(back["shift"], c["shift"])
     states = pd.read_parquet(tmp_path / "states.parquet")
     assert {"t", "s", "ws1_y", "ws1_aoa", "carbody_roll"} <= set(states.columns)
+
+
+def test_states_decimation_keeps_exact_samples_and_every_contact(r300, tmp_path):
+    thin = decimate_states(r300, 2)
+    assert thin.contacts is r300.contacts  # the wear's input is never thinned
+    assert len(thin.states) == (len(r300.states) + 1) // 2
+    assert thin.states.equals(r300.states.iloc[::2].reset_index(drop=True))  # exact rows, no filtering
+    assert np.allclose(np.diff(thin.states["t"]), 0.02)
+    assert decimate_states(r300, 1) is r300
+    with pytest.raises(ValueError, match="decimation"):
+        decimate_states(r300, 0)
+    write_simulation(thin, tmp_path / "contacts.parquet", tmp_path / "states.parquet", precision="float32")
+    assert len(pd.read_parquet(tmp_path / "states.parquet")) == len(thin.states)
 
 
 def test_contact_options_instead_of_a_table(setup):

@@ -108,6 +108,10 @@ def test_simulate_step_runs_on_the_irregularities_file(tmp_path):
     assert np.max(np.abs(results["off"][1]["ws1_y"])) < 1e-6
     assert np.max(np.abs(results["on"][1]["ws1_y"])) > 2e-4
     pd.testing.assert_frame_equal(results["on"][0], results["again"][0], check_exact=True)
+    # states keep every simulation.states_decimation-th (default 2nd) output sample, the contacts every one
+    contacts, states = results["on"]
+    assert np.allclose(np.diff(states["t"]), 2 / 50.0)
+    assert set(states["t"]) <= set(contacts["t"]) and len(states) == (contacts["t"].nunique() + 1) // 2
 
 
 @pytest.fixture(scope="module")

@@ -591,6 +591,10 @@ class SimulationSettings(_Section):
                                      doc="floats of contacts.parquet and states.parquet (except t and s): float32 "
                                          "keeps 7 significant digits in a third of the disk; float64 keeps the "
                                          "simulation's numbers exactly")
+    states_decimation: int = _setting(2, "integer", ge=1, le=1000,
+                                      doc="states.parquet keeps every k-th output sample (1: all; 2: 50 Hz at the "
+                                          "default 100 Hz, above the 20 Hz band of EN 14363 force evaluation; kept "
+                                          "samples are exact, not filtered); contacts.parquet always keeps all")
     source: str = _setting("simulate", "path",
                            doc='where iteration 0\'s contacts come from: "simulate" (the in-house dynamics) or '
                                "the path of a contacts file (.csv with a units header, .parquet; "

@@ -323,7 +323,7 @@ def simulate_step(*, table: Path_, wheel: Path_, rail: Path_, track: Path_, vehi
     from wearlib.contact.geometry import load_contact_table
     from wearlib.profiles import read_profile
     from wearlib.track import Track, read_irregularities
-    from wearlib.vehicle import SimulationError, load_vehicle, simulate, write_simulation
+    from wearlib.vehicle import SimulationError, decimate_states, load_vehicle, simulate, write_simulation
 
     settings = SimulationSettings.coerce(simulation)
     mission = _scaled_speeds(Track.from_csv(track), settings.speed_factor)
@@ -343,7 +343,9 @@ def simulate_step(*, table: Path_, wheel: Path_, rail: Path_, track: Path_, vehi
         write_simulation_status(SimulationStatus("failed", str(exc), exc.t, exc.s, exc.wheelset, exc.side),
                                 out_status)
         return
-    log.info("%d contact rows, %d state rows", len(result.contacts), len(result.states))
+    result = decimate_states(result, settings.states_decimation)
+    log.info("%d contact rows, %d state rows (every %d-th sample)", len(result.contacts), len(result.states),
+             settings.states_decimation)
     write_simulation(result, out_contacts, out_states, precision=settings.output_precision)
     write_simulation_status(SimulationStatus("ok"), out_status)
 
@@ -547,7 +549,8 @@ def report_iteration_step(*, wheel: Path_, profile_worn: Path_, wear: Path_, tab
 
 def summary_step(*, metrics: Sequence[Path_], profiles: Sequence[Path_], initial: Path_, track: Path_,
                  benchmarks: Sequence[Path_], benchmark_root: Path_, update: UpdateSettings | Mapping[str, Any],
-                 outputs: Mapping[str, Path_], out_track_figure: Path_, wear_stats: Sequence[Path_] = ()) -> None:
+                 outputs: Mapping[str, Path_], out_track_figure: Path_, wear_stats: Sequence[Path_] = (),
+                 initial_dir: Path_ | None = None) -> None:
     """Campaign tables and figures (wearlib.report.summary) and the track figure (wearlib.report.track)."""
     from wearlib.profiles import read_profile
     from wearlib.report.summary import write_summary
@@ -557,9 +560,14 @@ def summary_step(*, metrics: Sequence[Path_], profiles: Sequence[Path_], initial
     tables = write_summary(outputs, metrics_paths=list(metrics), profile_paths=list(profiles),
                            initial_profile=read_profile(initial), benchmark_paths=list(benchmarks),
                            benchmark_root=benchmark_root, update_settings=UpdateSettings.coerce(update),
-                           wear_stats_paths=list(wear_stats))
+                           wear_stats_paths=list(wear_stats), initial_dir=initial_dir)
     log.info("distance to the first limit:\n%s", tables["limits"].to_string())
     log.info("stability of the updated profiles:\n%s", tables["stability"].to_string())
     log.info("strategies at equal distance:\n%s", tables["equal_distance"].to_string())
     log.info("timings:\n%s", tables["timings"].to_string())
+    disk = tables["disk"]
+    if len(disk):
+        total = disk.iloc[-1]
+        log.info("disk: %.1f MB in %d folders, %.2f MB per simulated km", total["mb"], len(disk) - 1,
+                 total["mb_per_simulated_km"])
     plot_track(Track.from_csv(track), out_track_figure)

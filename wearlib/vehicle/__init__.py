@@ -9,7 +9,7 @@ lists the modules).
 """
 
 from wearlib.contacts import read_contacts
-from wearlib.vehicle.output import write_simulation, write_states
+from wearlib.vehicle.output import decimate_states, write_simulation, write_states
 from wearlib.vehicle.parameters import Vehicle, VehicleError, load_vehicle
 from wearlib.vehicle.simulate import SimulationError, SimulationResult, simulate
 
@@ -18,6 +18,7 @@ __all__ = [
     "SimulationResult",
     "Vehicle",
     "VehicleError",
+    "decimate_states",
     "load_vehicle",
     "read_contacts",
     "simulate",

@@ -285,6 +285,14 @@ properties:
         default: float32
         description: 'floats of contacts.parquet and states.parquet (except t and s): float32 keeps 7 significant
           digits in a third of the disk; float64 keeps the simulation''s numbers exactly'
+      states_decimation:
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 2
+        description: 'states.parquet keeps every k-th output sample (1: all; 2: 50 Hz at the default 100 Hz, above
+          the 20 Hz band of EN 14363 force evaluation; kept samples are exact, not filtered); contacts.parquet always
+          keeps all'
       source:
         type: string
         minLength: 1
@@ -302,6 +310,7 @@ properties:
     default:
       output_rate_hz: 100.0
       output_precision: float32
+      states_decimation: 2
       source: simulate
       speed_factor: 1.0
     description: vehicle-track simulation
