@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pandas as pd
 import pytest
 
 from wearlib.report.summary import (
+    disk_table,
     distance_to_limit,
     distance_to_limit_table,
     group_metrics_paths,
@@ -106,7 +109,7 @@ def test_write_summary_files(tmp_path):
     bench.write_text(BENCH_HEADER + "0.5\t0:00:00\t80\t1\t1\t1\t0\t0\t50\t0.4\n")
     out = tmp_path / "summary"
     names = {"metrics": "metrics.csv", "limits": "distance_to_limit.csv", "stability": "stability.csv",
-             "timings": "timings.csv",
+             "timings": "timings.csv", "disk": "disk.csv",
              "evolution": "profile_evolution.png", "metrics_figure": "metrics.svg",
              "limits_figure": "distance_to_limit.png", "timings_figure": "timings.png"}
     res = write_summary({k: out / v for k, v in names.items()}, metrics_paths=metrics, profile_paths=profiles,
@@ -127,6 +130,33 @@ def test_write_summary_files(tmp_path):
     assert res["timings"].iloc[0]["rule"] == "update"
     assert list(pd.read_csv(out / "stability.csv")["verdict"]) == ["stable", "stable"]
     assert sorted(p.name for p in out.iterdir()) == sorted(names.values())  # no temporary files left
+
+
+def test_disk_table_counts_every_file_per_simulated_km(tmp_path):
+    def folder(name, status, nbytes, mission_m=None):
+        d = tmp_path / name
+        (d / "figures").mkdir(parents=True)
+        if status:
+            (d / "simulation.json").write_text(json.dumps({"status": status}))
+        if mission_m is not None:
+            (d / "metrics.json").write_text(json.dumps({"mission_distance_m": mission_m}))
+        (d / "figures" / "blob.bin").write_bytes(b"x" * nbytes)  # files below sub-folders count too
+        return d
+
+    initial = folder("initial", "ok", 2_000_000)
+    iters = [folder("global/iter_000", "", 100_000, 20_000.0), folder("global/iter_001", "ok", 3_000_000, 20_000.0),
+             folder("global/iter_002", "carried", 3_000_000, 20_000.0)]
+    table = disk_table(iters, initial).set_index("folder")
+    size = {k: sum(f.stat().st_size for f in (tmp_path / k).rglob("*") if f.is_file()) / 1e6
+            for k in ("initial", "global/iter_000", "global/iter_001", "global/iter_002")}
+    assert table.loc["initial", "simulated_km"] == 20.0 and table.loc["initial", "mb"] == pytest.approx(size["initial"])
+    assert table.loc["global/iter_001", "mb_per_simulated_km"] == pytest.approx(size["global/iter_001"] / 20.0)
+    # the stopped iteration's copies and iteration 0's wear files simulate nothing: no MB per km
+    assert table.loc["global/iter_002", "simulated_km"] == 0 and np.isnan(table.loc["global/iter_002",
+                                                                                     "mb_per_simulated_km"])
+    assert np.isnan(table.loc["global/iter_000", "mb_per_simulated_km"])
+    assert table.loc["total", "mb"] == pytest.approx(sum(size.values()))
+    assert table.loc["total", "mb_per_simulated_km"] == pytest.approx(sum(size.values()) / 40.0)
 
 
 def test_conicity_of_new_profiles_starts_from_the_initial_value():

@@ -14,6 +14,7 @@ No Snakemake here: functions take data or paths and return tables/Figures, or wr
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import re
@@ -43,6 +44,7 @@ __all__ = [
     "read_benchmark",
     "timing_table",
     "timings_figure",
+    "disk_table",
     "stability_table",
     "equal_distance_table",
     "rail_wear_table",
@@ -570,6 +572,56 @@ def stability_table(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=list(STABILITY_COLUMNS))
 
 
+# -------------------------------------------------------------------------------------------------- disk
+#: simulation.json statuses whose folder holds a simulation of the mission (carried and failed ones hold copies)
+_SIMULATED = ("ok", "imported")
+
+
+def _folder_bytes(folder: Path) -> int:
+    return sum(f.stat().st_size for f in folder.rglob("*") if f.is_file())
+
+
+def disk_table(iteration_dirs: Sequence[str | os.PathLike[str]],
+               initial_dir: str | os.PathLike[str] | None = None) -> pd.DataFrame:
+    """Disk used per results folder: ``folder``, ``strategy``, ``iteration``, ``simulation`` (the folder's
+    simulation status, "" where it holds none), ``simulated_km`` (the mission distance where the folder holds
+    a simulation of its own, else 0), ``mb`` (every file below it, 10^6 bytes) and ``mb_per_simulated_km``
+    (empty where nothing was simulated: a stopped iteration's copies) and a last row ``total``.
+
+    ``iteration_dirs`` follow the layout ``.../{strategy}/iter_{NNN}``; the simulation of iteration 0 lives in
+    ``initial_dir``, whose mission distance is taken from the iteration-0 metrics.
+    """
+    rows = []
+    mission_km = np.nan
+    for d in map(Path, iteration_dirs):
+        metrics = json.loads((d / "metrics.json").read_text()) if (d / "metrics.json").is_file() else {}
+        status_file = d / "simulation.json"
+        status = json.loads(status_file.read_text()).get("status", "") if status_file.is_file() else ""
+        km = float(metrics.get("mission_distance_m") or 0.0) * KM
+        if np.isfinite(km) and km > 0 and not np.isfinite(mission_km):
+            mission_km = km
+        rows.append({"folder": f"{d.parent.name}/{d.name}", "strategy": d.parent.name,
+                     "iteration": int(d.name.removeprefix("iter_")) if d.name.startswith("iter_") else -1,
+                     "simulation": status, "simulated_km": km if status in _SIMULATED else 0.0,
+                     "mb": _folder_bytes(d) / 1e6})
+    if initial_dir is not None and Path(initial_dir).is_dir():
+        d = Path(initial_dir)
+        status_file = d / "simulation.json"
+        status = json.loads(status_file.read_text()).get("status", "") if status_file.is_file() else ""
+        rows.insert(0, {"folder": d.name, "strategy": "", "iteration": 0, "simulation": status,
+                        "simulated_km": mission_km if status in _SIMULATED and np.isfinite(mission_km) else 0.0,
+                        "mb": _folder_bytes(d) / 1e6})
+    table = pd.DataFrame(rows, columns=["folder", "strategy", "iteration", "simulation", "simulated_km", "mb"])
+    if len(table):
+        table = pd.concat([table, pd.DataFrame([{"folder": "total", "strategy": "", "iteration": -1,
+                                                  "simulation": "", "simulated_km": table["simulated_km"].sum(),
+                                                  "mb": table["mb"].sum()}])], ignore_index=True)
+    km = table["simulated_km"].to_numpy(dtype=float)
+    table["mb_per_simulated_km"] = np.where(km > 0, table["mb"].to_numpy(dtype=float) / np.where(km > 0, km, 1.0),
+                                            np.nan)
+    return table
+
+
 def write_table(table: pd.DataFrame, path: str | os.PathLike[str]) -> None:
     """Write a table as CSV atomically (floats with 10 significant digits: deterministic bytes)."""
     with atomic_output(path) as tmp:
@@ -586,6 +638,7 @@ def write_summary(
     benchmark_root: str | os.PathLike[str] | None = None,
     update_settings: UpdateSettings | Mapping[str, Any] | None = None,
     wear_stats_paths: Sequence[str | os.PathLike[str]] = (),
+    initial_dir: str | os.PathLike[str] | None = None,
     dpi: int = 130,
 ) -> dict[str, Any]:
     """Build the whole summary and write the requested ``outputs`` (each optional), atomically:
@@ -593,7 +646,7 @@ def write_summary(
     ``metrics`` (CSV), ``limits`` (distance_to_limit CSV), ``stability`` (the verdict per cascade, CSV),
     ``equal_distance`` (the strategies at equal distances, CSV), ``rail_wear`` (wheel and rail wear of every
     iteration from ``wear_stats_paths``, CSV),
-    ``timings`` (CSV), ``evolution``,
+    ``timings`` (CSV), ``disk`` (the disk used per iteration folder, :func:`disk_table`, CSV), ``evolution``,
     ``metrics_figure``, ``limits_figure``, ``timings_figure`` (PNG/SVG by suffix). ``profile_paths`` follow
     the layout ``.../{strategy}/iter_{NNN}/<file>`` (the worn profile of each iteration). Returns the tables.
     """
@@ -624,6 +677,9 @@ def write_summary(
         write_table(limits, outputs["limits"])
     if "timings" in outputs:
         write_table(timings, outputs["timings"])
+    disk = disk_table(sorted({Path(p).parent for p in metrics_paths}), initial_dir)
+    if "disk" in outputs:
+        write_table(disk, outputs["disk"])
     if "evolution" in outputs:
         fig = profile_evolution_figure({s: [str(p) for p in ps] for s, ps in grouped.items()}, initial=initial)
         save_figure(fig, [outputs["evolution"]], dpi=dpi)
@@ -635,4 +691,4 @@ def write_summary(
     if "timings_figure" in outputs:
         save_figure(timings_figure(timings), [outputs["timings_figure"]], dpi=dpi)
     return {"metrics": table, "limits": limits, "stability": stability, "equal_distance": equal,
-            "rail_wear": rail, "timings": timings}
+            "rail_wear": rail, "timings": timings, "disk": disk}

@@ -67,6 +67,7 @@ rule summary:
         rail_wear=report(f"{RESULTS}/summary/wear_per_iteration.csv", caption="../report/table_rail.rst",
                          category="Summary tables"),
         timings=f"{RESULTS}/summary/timings.csv",
+        disk=report(f"{RESULTS}/summary/disk.csv", caption="../report/table_disk.rst", category="Summary tables"),
         evolution=report(
             f"{RESULTS}/summary/profile_evolution.png",
             caption="../report/profile_evolution.rst",
@@ -94,6 +95,7 @@ rule summary:
         ),
     params:
         benchmark_root=BENCH,
+        initial_dir=INITIAL,
         update_settings=CFG["update"],
     log:
         log_of("summary", "summary"),
