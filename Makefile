@@ -71,9 +71,9 @@ test-slurm: install
 	bash .ci/slurm-up && \
 	PATH=$(VENV)/bin:$$PATH $(PY) -m pytest -q -s -m slurm --basetemp=/tmp/wearlib-test-slurm tests/workflow/test_slurm.py
 
-# The cascade's step-size study (benchmarks/step_study.py; about 10-25 min): its table goes into docs/update.md.
+# The cascade's step-size study (benchmarks/step_study.py; about 15-25 min): its table goes into docs/update.md.
 step-study: install
-	PATH=$(VENV)/bin:$$PATH nice -n 5 $(PY) benchmarks/step_study.py --steps-mm 0.2 0.1 0.05 0.025 --reference-step-mm 0.1 --coarse-steps 3 --write-docs
+	PATH=$(VENV)/bin:$$PATH nice -n 5 $(PY) benchmarks/step_study.py --steps-mm 0.2 0.1 0.05 0.025 0.0125 0.00625 --reference-step-mm 0.1 --coarse-steps 3 --adaptive-tolerances 0.1 0.05 --write-docs
 
 bench: install
 	PATH=$(VENV)/bin:$$PATH $(PY) benchmarks/run_all.py

@@ -1,10 +1,11 @@
 """Step-size study of the cascade: is the max-depth step small enough that the worn profile does not depend on it?
 
-Runs the campaign's cascade (the workflow's own steps, wearlib.update.driver) for each strategy with max-depth
-steps of 0.2 / 0.1 / 0.05 mm: the coarsest step for ``--coarse-steps`` iterations, the finer ones until they
-reach the coarsest run's distance; then compares Sd, qR, equivalent conicity and the worn profile (worn area,
-maximum depth, largest profile difference) at equal distances, interpolated linearly between the iterations
-that bracket each distance, against the finest step. Prints the table (Markdown), writes it to
+Runs the campaign's cascade (the workflow's own steps, wearlib.update.driver) for each strategy with fixed
+max-depth steps (``--steps-mm``): the reference step for ``--coarse-steps`` iterations, the others until they
+reach its distance, and with ``--adaptive-tolerances`` the adaptive step control to the same distance; then
+compares Sd, qR, equivalent conicity and the worn profile (worn area, maximum depth, largest profile
+difference) at equal distances, interpolated linearly between the iterations that bracket each distance,
+against the finest fixed step. Prints the table (Markdown), writes it to
 ``<out>/step_study.csv`` and ``.md``, and with ``--write-docs`` into docs/update.md between its markers.
 
     make step-study                                    # = the command below
@@ -31,7 +32,7 @@ BEGIN, END = "<!-- step-study:begin -->", "<!-- step-study:end -->"
 
 
 def _markdown(table, header: str) -> str:
-    cols = ["strategy", "step_mm", "distance_km", "steps_to_distance", "Sd_mm", "qR_mm", "conicity_3mm",
+    cols = ["strategy", "control", "step_mm", "distance_km", "steps_to_distance", "Sd_mm", "qR_mm", "conicity_3mm",
             "worn_area_mm2", "max_depth_mm", "Sd_vs_finest_um", "qR_vs_finest_um", "conicity_vs_finest",
             "worn_area_vs_finest", "profile_vs_finest_max_um"]
     fmt = {"step_mm": "{:.3g}", "distance_km": "{:.0f}", "steps_to_distance": "{:d}", "Sd_mm": "{:.4f}",
@@ -47,7 +48,7 @@ def _markdown(table, header: str) -> str:
                 cells.append("-")
             else:
                 cells.append(fmt.get(c, "{}").format(int(v) if c == "steps_to_distance" else v)
-                             if c != "strategy" else str(v))
+                             if c not in ("strategy", "control") else str(v))
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -62,6 +63,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="iterations of the reference step; the others run to its distance (default 3)")
     ap.add_argument("--reference-step-mm", type=float, default=None,
                     help="the step whose --coarse-steps iterations set the distance (default: the coarsest)")
+    ap.add_argument("--adaptive-tolerances", nargs="*", type=float, default=[],
+                    help="also run the adaptive step control (update.step_control: adaptive, the campaign's "
+                         "min/max depths) with each update.step_tolerance, to the reference distance")
     ap.add_argument("--max-step-growth", type=float, default=None,
                     help="update.max_step_growth for every run (default: the campaign's)")
     ap.add_argument("--points", type=int, default=3, help="compared distances, equally spaced (default 3)")
@@ -106,6 +110,25 @@ def main(argv: list[str] | None = None) -> int:
                     f"status {last.status}" + (f" ({last.reason})" if last.status == "unstable" else ""))
             notes.append(note)
             print(f"{note}; {time.perf_counter() - ts:.0f} s", flush=True)
+        for tol in args.adaptive_tolerances:
+            extra = {"step_control": "adaptive", "step_tolerance": tol}
+            if args.max_step_growth is not None:
+                extra["max_step_growth"] = args.max_step_growth
+            u = base.update
+            settings = settings_with_step(base, u.max_depth_per_step, extra)
+            folder = out / strategy / f"adaptive_tol{tol:g}"
+            ts = time.perf_counter()
+            cap = int(np.ceil(coarse / 1e3)) + 2  # far more than needed: a step covers >= 1 km
+            run = run_cascade(settings, strategy, folder, initial, until_distance_m=coarse, max_steps=min(cap, 200))
+            runs.append(run)
+            last = run.metrics[-1]
+            depths = ", ".join(f"{m.max_depth_m * 1e3:.4g}" for m in run.metrics)
+            note = (f"{strategy}, adaptive tol {tol:g} ({u.min_depth_per_step * 1e3:g} ... "
+                    f"{u.max_depth_per_step * 1e3:g} mm): {len(run.metrics)} iterations to "
+                    f"{run.distance_m / 1e3:,.1f} km, depths {depths} mm, last status {last.status}"
+                    + (f" ({last.reason})" if last.status == "unstable" else ""))
+            notes.append(note)
+            print(f"{note}; {time.perf_counter() - ts:.0f} s", flush=True)
         distances[strategy] = coarse
     tables = []
     for strategy in args.strategies:
@@ -122,6 +145,7 @@ def main(argv: list[str] | None = None) -> int:
     header = (f"`python benchmarks/step_study.py --config {' '.join(args.config)} --strategies "
               f"{' '.join(args.strategies)} --steps-mm {' '.join(f'{s:g}' for s in steps)} --coarse-steps "
               f"{args.coarse_steps}{f' --reference-step-mm {ref_step:g}' if args.reference_step_mm else ''}"
+              f"{' --adaptive-tolerances ' + ' '.join(f'{t:g}' for t in args.adaptive_tolerances) if args.adaptive_tolerances else ''}"
               f"{f' --max-step-growth {args.max_step_growth:g}' if args.max_step_growth else ''} --points "
               f"{args.points}` ({wall:.0f} s wall, {cpu:.0f} s CPU of the main process)")
     text = _markdown(table, header) + "\n" + "".join(f"- {n}\n" for n in notes)

@@ -15,6 +15,7 @@ import pytest
 from wearlib.cli import main
 from wearlib.contacts import write_contacts
 from wearlib.profiles import read_profile, s1002, write_profile
+from wearlib.settings import UpdateSettings
 from wearlib.wear import compute_wear, read_wear
 from wearlib.wear.synthetic import random_contacts
 
@@ -64,7 +65,8 @@ def test_update_writes_the_next_profile_and_metrics(wear_dir, tmp_path, capsys):
     assert "status: last-iteration" in printed
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["status"] == "last-iteration" and metrics["valid"]
-    assert metrics["max_depth_m"] == pytest.approx(1e-4, rel=1e-9)  # the default max-depth step
+    # one step of the default adaptive control: its first (smallest) depth
+    assert metrics["max_depth_m"] == pytest.approx(UpdateSettings().min_depth_per_step, rel=1e-9)
     new = read_profile(out / "profile_worn.csv")
     assert np.all(new.z <= s1002().z + 1e-12) and np.any(new.z < s1002().z)
     assert (out / "contact_table_worn.parquet").stat().st_size > 0

@@ -40,7 +40,8 @@ def test_defaults_are_si():
     assert (c.gauge, c.flange_back_distance, c.shift_step) == (1.435, 1.360, 5e-5)
     assert c.shifts.size == 601 and c.shifts[0] == -0.015 and c.shifts[-1] == 0.015
     u = UpdateSettings()
-    assert u.max_depth_per_step == 1e-4 and u.distance_per_step == 1e6 and u.smoothing_cutoff == 5e-3
+    assert u.step_control == "adaptive" and (u.min_depth_per_step, u.max_depth_per_step) == (6.25e-6, 1e-4)
+    assert u.step_tolerance == 0.1 and u.distance_per_step == 1e6 and u.smoothing_cutoff == 5e-3
     assert (u.limits.Sd_min, u.limits.Sh_max, u.limits.qR_min) == (0.022, 0.036, 0.0065)
     assert u.stability.max_curvature == 250.0  # 0.25 1/mm
     w = WearSettings()

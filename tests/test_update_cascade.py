@@ -32,9 +32,10 @@ def _wear(scale=1.0):
     return {"ws1_left": scale * left, "ws1_right": scale * right, "ws2_left": 0.5 * left, "ws2_right": 0.5 * right}
 
 
-def update(*args, **kw):
-    """update_iteration's (new profile, metrics)."""
-    result = update_iteration(*args, **kw)
+def update(*args, settings=None, **kw):
+    """update_iteration's (new profile, metrics), with fixed max-depth steps unless ``settings`` says otherwise
+    (the adaptive default has its own tests below)."""
+    result = update_iteration(*args, settings={"step_control": "max-depth", **(settings or {})}, **kw)
     return result.profile, result.metrics
 
 
@@ -343,6 +344,29 @@ def test_step_growth_is_limited_in_the_cascade(wheel):
     assert m2["step_limited"] and m2["step_distance_m"] == pytest.approx(1.5 * m["step_distance_m"])
     assert m2["max_depth_m"] == pytest.approx(1e-4 * 1.5 / 10, rel=0.05)
     assert not m2["step_jump"]
+
+
+def test_adaptive_steps_start_small_and_follow_the_change_of_the_wear_rate(wheel):
+    cfg = {"step_control": "adaptive", "min_depth_per_step_mm": 0.01, "max_depth_per_step_mm": 0.1,
+           "step_tolerance": 0.1}
+    new, m = update(wheel, GRID, _wear(), MISSION, iteration=0, max_iterations=4, settings=cfg)
+    assert m["max_depth_m"] == pytest.approx(1e-5, rel=1e-9) and m["step_depth_m"] == pytest.approx(1e-5)
+    assert m["step_error"] is None  # the first step has no previous one to judge
+    # the same rate again: the previous step made no error, the depth doubles
+    new2, m2 = update(new, GRID, _wear(), MISSION, iteration=1, max_iterations=4, settings=cfg, previous_metrics=m,
+                      previous_wear_depth=_wear())
+    assert m2["step_error"] == pytest.approx(0.0, abs=1e-12) and m2["max_depth_m"] == pytest.approx(2e-5, rel=1e-9)
+    # the flange peak (the deepest point) wore itself off to half its rate: about 0.5 x 0.5 of the peak rate was
+    # ignored by the previous step, above the 0.1 tolerance, so the step shrinks by 0.9 x 0.1 / error
+    worn_off = dict(_wear())
+    for side, peak in (("ws1_left", 6e-7), ("ws1_right", 5e-7)):
+        worn_off[side] = worn_off[side] - _semi(-0.036, 0.003, 0.5 * peak)
+    _, m3 = update(new2, GRID, worn_off, MISSION, iteration=2, max_iterations=4, settings=cfg, previous_metrics=m2,
+                   previous_wear_depth=_wear())
+    assert 0.15 < m3["step_error"] < 0.3
+    assert m3["max_depth_m"] == pytest.approx(max(1e-5, 2e-5 * max(0.5, 0.9 * 0.1 / m3["step_error"])), rel=1e-6)
+    with pytest.raises(ValueError, match="previous iteration's mission wear"):
+        update(new, GRID, _wear(), MISSION, iteration=1, max_iterations=4, settings=cfg, previous_metrics=m)
 
 
 def test_the_carried_update_is_the_library_pass_through(wheel, tmp_path):

@@ -699,15 +699,24 @@ class UpdateSettings(_Section):
     wheel: str = _setting("ws1-mean", "text", pattern=r"ws1-mean|max|all-mean|ws[1-4]_(left|right)",
                           doc="which wheel's wear drives the update: ws1-mean (the leading wheelset's two "
                               "wheels averaged), max, all-mean or one wheel such as ws2_left")
-    step_control: str = _setting("max-depth", "choice", choices=("max-depth", "distance"),
-                                 doc="max-depth: scale the mission wear to max_depth_per_step_mm; distance: to "
-                                     "distance_per_step_km of running")
+    step_control: str = _setting("adaptive", "choice", choices=("adaptive", "max-depth", "distance"),
+                                 doc="adaptive: scale the mission wear to a depth between min_depth_per_step_mm "
+                                     "and max_depth_per_step_mm chosen from the previous step's error estimate "
+                                     "(step_tolerance); max-depth: to max_depth_per_step_mm every step; distance: "
+                                     "to distance_per_step_km of running")
     max_depth_per_step: float = _setting(1.0e-4, unit="mm", gt=0.0, le=5.0,
-                                         doc="largest wear depth removed in one step (mm)")
+                                         doc="largest wear depth removed in one step (mm): the step of max-depth, "
+                                             "the upper bound of adaptive")
+    min_depth_per_step: float = _setting(6.25e-6, unit="mm", gt=0.0, le=5.0,
+                                         doc="adaptive: the first step's depth and the smallest (mm)")
+    step_tolerance: float = _setting(0.1, gt=0.0, le=1.0,
+                                     doc="adaptive: the largest local error of a step relative to its depth, "
+                                         "estimated from the change of the wear rate over the previous step")
     distance_per_step: float = _setting(1.0e6, unit="km", gt=0.0, le=1e7,
                                         doc="running distance of one step with step_control: distance (km)")
     max_step_growth: float | None = _setting(None, "nullable", gt=1.0, le=1000.0,
-                                             doc="with step_control: max-depth, a step's distance is at most this "
+                                             doc="with step_control: max-depth or adaptive, a step's distance is at "
+                                                 "most this "
                                                  "factor times the previous step's (the wear depth scaled down "
                                                  "accordingly, step_limited in the metrics); null: no limit")
     max_distance: float = _setting(1.5e8, unit="km", gt=0.0, le=1e7,
@@ -728,6 +737,10 @@ class UpdateSettings(_Section):
     stability: StabilityThresholds = _section(StabilityThresholds, "instability thresholds")
 
     def __post_init__(self) -> None:
+        if self.step_control == "adaptive" and self.min_depth_per_step > self.max_depth_per_step:
+            raise SettingsError(
+                f"update.min_depth_per_step_mm = {self.min_depth_per_step * 1e3:g} is above "
+                f"update.max_depth_per_step_mm = {self.max_depth_per_step * 1e3:g}; expected min <= max")
         if self.flange_back_limit >= self.field_side_limit:
             raise SettingsError(
                 f"update.flange_back_limit_mm = {self.flange_back_limit * 1e3:g} must be below "

@@ -467,9 +467,11 @@ def update_step(*, wheel: Path_, table: Path_, wear: Path_, wear_stats: Path_, s
                 vehicle: Path_, update: UpdateSettings | Mapping[str, Any],
                 contact: ContactSettings | Mapping[str, Any], iteration: int, max_iterations: int,
                 out_profile: Path_, out_table: Path_, out_metrics: Path_, previous_metrics: Path_ | None = None,
-                no_next_simulation: str = "", contacts: Path_ | None = None) -> None:
+                no_next_simulation: str = "", contacts: Path_ | None = None,
+                previous_wear: Path_ | None = None) -> None:
     """Scale and smooth the mission wear, remove it from the profile, build the new profile's contact table (the
     next iteration's), record the metrics; after a stop pass through, after a failed simulation mark unstable.
+    ``previous_wear``: the previous iteration's wear.csv (iteration >= 1), which sizes an adaptive step.
     ``no_next_simulation``: why the next iteration cannot be simulated (imported contacts): a step that would
     continue stops the cascade (status ``no-dynamics``) with this reason. ``contacts``: the mission's contacts
     file, whose patch semi-axes the new profile's ripple index is measured against."""
@@ -515,7 +517,8 @@ def update_step(*, wheel: Path_, table: Path_, wear: Path_, wear_stats: Path_, s
             max_iterations=max_iterations, settings=settings, previous_metrics=previous,
             contact_table=current_table,
             new_contact_table=lambda p: build_contact_table(p, rail_profile, contact, wheel_radius),
-            no_next_simulation=no_next_simulation, contacts=patches)
+            no_next_simulation=no_next_simulation, contacts=patches,
+            previous_wear_depth=read_wear(previous_wear).depth if previous_wear is not None else None)
     log.info("status %s %s", result.metrics.status, result.metrics.reason)
     write_profile(result.profile, out_profile)
     save_contact_table(result.contact_table if result.contact_table is not None else current_table, out_table)

@@ -178,6 +178,7 @@ def test_full_run_outputs_are_valid(tiny_run):
     from wearlib.contact.geometry import equivalent_conicity, load_contact_table
     from wearlib.contacts import read_contacts
     from wearlib.profiles import flange_metrics, read_profile
+    from wearlib.settings import UpdateSettings
     from wearlib.update import read_metrics, read_simulation_status
     from wearlib.wear import read_wear
 
@@ -211,7 +212,14 @@ def test_full_run_outputs_are_valid(tiny_run):
             assert m.status == ("last-iteration" if i == N_ITER - 1 else "continue"), (s, i, m.status, m.reason)
             assert m.valid and m.iteration == i
             assert m.cumulative_distance_m > previous_distance
-            assert m.max_depth_m == pytest.approx(1e-4, rel=1e-9)  # the default max-depth step
+            # the default adaptive step control: the smallest depth first, then the error estimate's choice
+            u = UpdateSettings()
+            assert m.step_depth_m == pytest.approx(m.max_depth_m, rel=1e-9)
+            if i == 0:
+                assert m.max_depth_m == pytest.approx(u.min_depth_per_step, rel=1e-9) and m.step_error is None
+            else:
+                assert u.min_depth_per_step <= m.max_depth_m * (1 + 1e-9) <= u.max_depth_per_step * (1 + 1e-9)
+                assert m.step_error is not None and m.step_error >= 0
             # the profile written is the one the metrics describe, and it lost material
             assert flange_metrics(profile).Sd == pytest.approx(m.Sd_m, abs=1e-12)
             assert np.all(profile.z <= previous_profile.z + 1e-12) and np.any(profile.z < previous_profile.z)
@@ -362,6 +370,7 @@ def test_imported_contacts_run_the_comparison_and_a_first_update(imported_run):
 
     from wearlib.contacts import read_contacts
     from wearlib.profiles import read_profile, s1002
+    from wearlib.settings import UpdateSettings
     from wearlib.update import read_metrics, read_simulation_status
     from wearlib.wear import compute_wear, read_wear
 
@@ -380,7 +389,8 @@ def test_imported_contacts_run_the_comparison_and_a_first_update(imported_run):
             np.testing.assert_allclose(wear.depth[wheel], expected.depth[wheel], rtol=1e-9, atol=0)
         m0 = read_metrics(res / s / "iter_000" / "metrics.json")
         # a real first update, then the stop: a worn profile cannot be simulated without the dynamics
-        assert m0.valid and m0.max_depth_m == pytest.approx(1e-4, rel=1e-9) and m0.cumulative_distance_m > 0
+        assert m0.valid and m0.max_depth_m == pytest.approx(UpdateSettings().min_depth_per_step, rel=1e-9)
+        assert m0.cumulative_distance_m > 0
         assert m0.status == "no-dynamics" and m0.stopped_at_iteration == 0
         assert "imported" in m0.reason and "simulation.source" in m0.reason
         m1 = read_metrics(res / s / "iter_001" / "metrics.json")

@@ -177,7 +177,9 @@ def metrics_rows(metrics: Mapping[str, Any], update_settings: UpdateSettings | M
         ["cumulative distance", _fmt(m.get("cumulative_distance_m"), KM, 1, "km"), ""],
         ["step distance", _fmt(m.get("step_distance_m"), KM, 1, "km"),
          f"scale {_fmt(m.get('scale'), 1, 2)}" + (", limited by max_step_growth" if m.get("step_limited") else "")],
-        ["max depth (at y)", f"{_fmt(m.get('max_depth_m'), MM, 4, 'mm')} ({_fmt(where, MM, 2, 'mm')})", ""],
+        ["max depth (at y)", f"{_fmt(m.get('max_depth_m'), MM, 4, 'mm')} ({_fmt(where, MM, 2, 'mm')})",
+         f"previous step's error {_fmt(m.get('step_error'), 100, 1, '%')}" if m.get("step_error") is not None
+         else ""],
         ["worn area", _fmt(m.get("worn_area_m2"), 1e6, 4, "mm²"),
          f"balance {_fmt(m.get('area_balance'), 100, 2, '%')}; mission: band "
          f"{_fmt(m.get('worn_band_width_m'), MM, 1, 'mm')}, "

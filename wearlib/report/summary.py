@@ -58,7 +58,7 @@ METRIC_COLUMNS = (
     "max_depth_y_m", "step_zone", "step_distance_ratio", "step_jump", "worn_area_m2", "Sd_m", "Sh_m", "qR_m", "conicity_3mm", "conicity_distance_m",
     "contact_table_profile", "conicity_3mm_current",
     "max_curvature_per_m", "curvature_growth_per_m", "rms_change_m", "contact_point_jumps", "wear_peak_to_mean",
-    "step_limited", "worn_band_width_m", "wear_rate_m2_per_m", "area_balance", "ripple_index", "ripple_y_m",
+    "step_limited", "step_depth_m", "step_error", "worn_band_width_m", "wear_rate_m2_per_m", "area_balance", "ripple_index", "ripple_y_m",
     "peak_to_count_change_m", "contact_count_changes", "rolling_radius_difference_3mm_m",
     "limits_reached", "reason",
 )

@@ -45,7 +45,7 @@ from wearlib.update.metrics import (
 )
 from wearlib.update.profile_update import arc_length, inward_normal, remove_wear
 from wearlib.update.smoothing import smooth_distribution, worn_area
-from wearlib.update.step import select_wheel_wear, step_scale
+from wearlib.update.step import adaptive_depth, select_wheel_wear, step_error, step_scale
 
 __all__ = [
     "COMPUTE",
@@ -310,6 +310,7 @@ def update_iteration(
     new_contact_table: Callable[[Any], Any] | None = None,
     no_next_simulation: str = "",
     contacts=None,
+    previous_wear_depth: Mapping[str, Any] | None = None,
 ) -> UpdateResult:
     """Update the wheel ``profile`` with one iteration's mission wear.
 
@@ -324,8 +325,10 @@ def update_iteration(
     iteration cannot be simulated (e.g. iteration 0 ran on imported contacts); a valid step that would continue
     then stops the cascade with status ``no-dynamics`` and this reason. ``contacts``: the mission's contacts
     table (wheelset, side, y_wheel, b; e.g. contacts.parquet): with it the ripple index of the new profile is
-    measured against the patches of the driving wheels. Invalid results are recorded (status ``unstable``),
-    never raised; bad inputs raise ``ValueError``.
+    measured against the patches of the driving wheels. ``previous_wear_depth``: the previous iteration's
+    mission wear on the same grid (as ``wear_depth``), which the ``adaptive`` step control needs from iteration 1
+    on: the change of the wear rate over the previous step sizes this one (wearlib.update.step). Invalid results
+    are recorded (status ``unstable``), never raised; bad inputs raise ``ValueError``.
     """
     cfg = UpdateSettings.coerce(settings)
     _check_update_inputs(profile, mission_distance, iteration, max_iterations, previous_metrics)
@@ -345,10 +348,15 @@ def update_iteration(
     current = conicity_metrics(contact_table)
     m.update(start_distance_m=before, cumulative_distance_m=before,
              conicity_3mm_current=current["conicity_3mm"], contact_point_jumps_current=current["contact_point_jumps"])
+    previous_step = (previous_metrics.step_distance_m if previous_metrics is not None and previous_metrics.valid
+                     else None)
+    depth, error = None, None
+    if smoothed.max() > 0:  # (no wear: refused below, as in every mode that sizes on the depth)
+        depth, error = _adaptive_step(cfg, smoothed, mission_distance, grid, s_grid, in_zone, previous_metrics,
+                                      previous_wear_depth, wear_grid)
+    m.update(step_error=error)
     try:
-        previous_step = (previous_metrics.step_distance_m if previous_metrics is not None and previous_metrics.valid
-                         else None)
-        step = step_scale(float(smoothed.max()), float(mission_distance), cfg, before, previous_step)
+        step = step_scale(float(smoothed.max()), float(mission_distance), cfg, before, previous_step, depth)
     except ValueError as exc:  # no wear to size a max-depth step on
         m.update(valid=False, reason=f"no step: {exc}")
         return _finish(profile, profile, m, cfg, iteration, max_iterations, contact_table)
@@ -363,7 +371,8 @@ def update_iteration(
              max_depth_m=float(applied_zone[k]), max_depth_y_m=float(grid[k]),
              worn_area_m2=worn_area(s_grid, applied_zone),
              masked_area_m2=step.scale * m["mission_area_outside_zone_m2"], valid=bool(upd.valid), reason=upd.reason,
-             step_limited=step.limited)
+             step_limited=step.limited, step_depth_m=depth if depth is not None else (
+                 cfg.max_depth_per_step if cfg.step_control == "max-depth" else None))
     if not upd.valid:  # the step is not applied: the profile and the distance stay where they were
         m.update(unstable_at_y_m=upd.where, attempted_step_distance_m=step.step_distance, step_distance_m=0.0,
                  cumulative_distance_m=before)
@@ -380,6 +389,26 @@ def update_iteration(
         return _finish(profile, profile, m, cfg, iteration, max_iterations, contact_table)
     return _finish(upd.profile, profile, m, cfg, iteration, max_iterations, table_new, new_table=True,
                    no_next_simulation=no_next_simulation, patches=patches)
+
+
+def _adaptive_step(cfg: UpdateSettings, smoothed: np.ndarray, mission_distance: float, grid, s_grid, in_zone,
+                   previous_metrics: IterationMetrics | None, previous_wear_depth, wear_grid
+                   ) -> tuple[float | None, float | None]:
+    """(depth, step_error) of an ``adaptive`` step (None, None in the other modes): the first step's depth, or
+    the one the previous step's error estimate gives (the previous mission wear smoothed as this one, on this
+    profile's arc length: the profiles differ by one step's wear)."""
+    if cfg.step_control != "adaptive":
+        return None, None
+    if previous_metrics is None or previous_metrics.max_depth_m is None or previous_metrics.max_depth_m <= 0:
+        return adaptive_depth(cfg), None
+    if previous_wear_depth is None:
+        raise ValueError("update.step_control = adaptive needs the previous iteration's mission wear "
+                         "(previous_wear_depth) from iteration 1 on: it sizes the step on the rate's change")
+    prev_grid, prev_raw, _ = _driving_wear(wear_grid, previous_wear_depth, cfg)
+    prev = np.zeros_like(prev_raw)
+    prev[in_zone] = smooth_distribution(s_grid[in_zone], prev_raw[in_zone], cfg.smoothing_cutoff)
+    error = step_error(smoothed / float(mission_distance), prev / float(previous_metrics.mission_distance_m))
+    return adaptive_depth(cfg, previous_metrics.max_depth_m, error), error
 
 
 def _area_balance(current, new, applied_area: float) -> float | None:

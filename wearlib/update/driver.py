@@ -72,6 +72,7 @@ class CascadeRun:
     strategy: str
     max_depth_per_step_m: float
     metrics: list[IterationMetrics] = field(default_factory=list)
+    control: str = "max-depth"  # the step control: "max-depth", "distance" or "adaptive tol <t>"
     profiles: list[Path] = field(default_factory=list)
 
     @property
@@ -91,7 +92,9 @@ def run_cascade(settings, strategy: str, folder: str | os.PathLike[str], initial
     if max_steps < 1:
         raise ValueError(f"max_steps = {max_steps}: expected >= 1")
     root = Path(folder)
-    run = CascadeRun(strategy, settings.update.max_depth_per_step)
+    u = settings.update
+    run = CascadeRun(strategy, u.max_depth_per_step,
+                     control=f"adaptive tol {u.step_tolerance:g}" if u.step_control == "adaptive" else u.step_control)
     for i in range(max_steps):
         here = root / f"iter_{i:03d}"
         here.mkdir(parents=True, exist_ok=True)
@@ -127,7 +130,9 @@ def run_cascade(settings, strategy: str, folder: str | os.PathLike[str], initial
                     max_iterations=max_steps, out_profile=here / "profile_worn.csv",
                     out_table=here / "contact_table_worn.parquet", out_metrics=here / "metrics.json",
                     previous_metrics=prev / "metrics.json" if prev else None,
-                    contacts=initial.contacts if i == 0 else here / "contacts.parquet")
+                    contacts=initial.contacts if i == 0 else here / "contacts.parquet",
+                    previous_wear=None if i == 0 else (initial.folder / f"wear_{strategy}.csv") if i == 1
+                    else prev / "wear.csv")
         m = read_metrics(here / "metrics.json")
         run.metrics.append(m)
         run.profiles.append(here / "profile_worn.csv")
@@ -182,7 +187,7 @@ def worn_state_at(run: CascadeRun, initial_profile, distances: Sequence[float], 
 
 #: Columns of the step-size comparison (:func:`compare_step_sizes`).
 STEP_STUDY_COLUMNS = (
-    "strategy", "step_mm", "distance_km", "steps_to_distance", "Sd_mm", "qR_mm", "conicity_3mm", "worn_area_mm2",
+    "strategy", "control", "step_mm", "distance_km", "steps_to_distance", "Sd_mm", "qR_mm", "conicity_3mm", "worn_area_mm2",
     "max_depth_mm", "Sd_vs_finest_um", "qR_vs_finest_um", "conicity_vs_finest", "worn_area_vs_finest",
     "profile_vs_finest_max_um",
 )
@@ -190,19 +195,22 @@ STEP_STUDY_COLUMNS = (
 
 def compare_step_sizes(runs: Sequence[CascadeRun], initial_profile, distances: Sequence[float],
                        y: np.ndarray | None = None) -> pd.DataFrame:
-    """Cascades of one strategy (or several: grouped by strategy) with different max-depth steps compared at
+    """Cascades of one strategy (or several: grouped by strategy) with different step controls compared at
     ``distances`` (m): Sd, qR, conicity, worn area (integral of the worn depth over y) and maximum depth, and
-    their differences to the run with the smallest step of the same strategy (profile: the largest |difference|
-    of the worn depth, um). Table units: mm, km, um as the column names say (a documentation table)."""
+    their differences to the reference, the fixed max-depth run with the smallest step of the same strategy
+    (profile: the largest |difference| of the worn depth, um). ``step_mm`` is the run's max_depth_per_step (the
+    fixed step, or the adaptive control's largest). Rows: adaptive runs first, then the fixed steps from the
+    largest. Table units: mm, km, um as the column names say (a documentation table)."""
     y = np.arange(-0.045, 0.040 + 1e-12, 1e-4) if y is None else np.asarray(y, dtype=float)
     rows = []
     by_strategy: dict[str, list[CascadeRun]] = {}
     for r in runs:
         by_strategy.setdefault(r.strategy, []).append(r)
     for strategy, group in by_strategy.items():
-        group = sorted(group, key=lambda r: -r.max_depth_per_step_m)
+        group = sorted(group, key=lambda r: (r.control == "max-depth", -r.max_depth_per_step_m))
+        fixed = [r for r in group if r.control == "max-depth"] or group
         states = {id(r): worn_state_at(r, initial_profile, distances, y) for r in group}
-        fine = states[id(group[-1])]
+        fine = states[id(min(fixed, key=lambda r: r.max_depth_per_step_m))]
         for r in group:
             st = states[id(r)]
             xs = np.array([m.cumulative_distance_m for m in r.metrics])
@@ -211,7 +219,8 @@ def compare_step_sizes(runs: Sequence[CascadeRun], initial_profile, distances: S
                 area = float(np.trapezoid(depth, y)) if np.all(np.isfinite(depth)) else math.nan
                 farea = float(np.trapezoid(fdepth, y)) if np.all(np.isfinite(fdepth)) else math.nan
                 rows.append({
-                    "strategy": strategy, "step_mm": r.max_depth_per_step_m * 1e3, "distance_km": d / 1e3,
+                    "strategy": strategy, "control": r.control, "step_mm": r.max_depth_per_step_m * 1e3,
+                    "distance_km": d / 1e3,
                     "steps_to_distance": int(np.searchsorted(xs, d * (1 - 1e-9)) + 1),
                     "Sd_mm": st["Sd_m"][k] * 1e3, "qR_mm": st["qR_m"][k] * 1e3,
                     "conicity_3mm": st["conicity_3mm"][k], "worn_area_mm2": area * 1e6,
@@ -226,11 +235,13 @@ def compare_step_sizes(runs: Sequence[CascadeRun], initial_profile, distances: S
 
 
 def settings_with_step(settings, max_depth_per_step_m: float, extra_update: Mapping[str, Any] | None = None):
-    """A copy of the campaign ``settings`` with ``update.max_depth_per_step`` (m) and optional other update
-    settings (configuration keys) replaced, validated again."""
+    """A copy of the campaign ``settings`` with a fixed step, ``update.step_control: max-depth`` with
+    ``update.max_depth_per_step`` (m), and optional other update settings (configuration keys, e.g.
+    ``{"step_control": "adaptive"}``) replaced, validated again."""
     from wearlib.settings import UpdateSettings
 
     cfg = settings.update.to_config()
+    cfg["step_control"] = "max-depth"
     cfg["max_depth_per_step_mm"] = max_depth_per_step_m * 1e3
     cfg.update(extra_update or {})
     return settings.replace(update=UpdateSettings.from_config(cfg))

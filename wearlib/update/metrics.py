@@ -358,6 +358,8 @@ class IterationMetrics:
     step_distance_ratio: float | None = None  # this step's distance over the previous step's
     step_jump: bool = False  # the ratio beyond update.stability.step_distance_jump (either way)
     step_limited: bool = False  # update.max_step_growth shortened this step
+    step_depth_m: float | None = None  # the depth the step control asked for (adaptive: from step_error)
+    step_error: float | None = None  # adaptive: the previous step's estimated local error / its depth
     worn_band_width_m: float | None = None  # arc length of the mission wear's band (> 0.1 % of its peak)
     wear_rate_m2_per_m: float | None = None  # mission worn area per distance run (m^2 per m)
     area_balance: float | None = None  # removed area (between the profiles) / applied worn area - 1

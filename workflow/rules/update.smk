@@ -5,7 +5,8 @@ rule update:
     """Scale and smooth the mission wear, remove it from the profile, build the new profile's contact table (the
     next iteration's), record the metrics and the decision."""
     input:
-        unpack(previous_iteration),
+        # the previous iteration's metrics and mission wear (the adaptive step control sizes on the rate's change)
+        unpack(lambda w: previous_iteration(w, "wear.csv")),
         wheel=lambda w: wheel_profile_of(w.strategy, int(w.iteration)),
         table=lambda w: contact_table_of(w.strategy, int(w.iteration)),
         wear=f"{ITER}/wear.csv",

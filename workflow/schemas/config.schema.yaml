@@ -439,17 +439,32 @@ properties:
           max, all-mean or one wheel such as ws2_left'
       step_control:
         enum:
+        - adaptive
         - max-depth
         - distance
-        default: max-depth
-        description: 'max-depth: scale the mission wear to max_depth_per_step_mm; distance: to distance_per_step_km
-          of running'
+        default: adaptive
+        description: 'adaptive: scale the mission wear to a depth between min_depth_per_step_mm and max_depth_per_step_mm
+          chosen from the previous step''s error estimate (step_tolerance); max-depth: to max_depth_per_step_mm
+          every step; distance: to distance_per_step_km of running'
       max_depth_per_step_mm:
         type: number
         exclusiveMinimum: 0.0
         maximum: 5.0
         default: 0.1
-        description: largest wear depth removed in one step (mm)
+        description: 'largest wear depth removed in one step (mm): the step of max-depth, the upper bound of adaptive'
+      min_depth_per_step_mm:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 5.0
+        default: 0.00625
+        description: 'adaptive: the first step''s depth and the smallest (mm)'
+      step_tolerance:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 1.0
+        default: 0.1
+        description: 'adaptive: the largest local error of a step relative to its depth, estimated from the change
+          of the wear rate over the previous step'
       distance_per_step_km:
         type: number
         exclusiveMinimum: 0.0
@@ -463,8 +478,8 @@ properties:
         exclusiveMinimum: 1.0
         maximum: 1000.0
         default: null
-        description: 'with step_control: max-depth, a step''s distance is at most this factor times the previous
-          step''s (the wear depth scaled down accordingly, step_limited in the metrics); null: no limit'
+        description: 'with step_control: max-depth or adaptive, a step''s distance is at most this factor times
+          the previous step''s (the wear depth scaled down accordingly, step_limited in the metrics); null: no limit'
       max_distance_km:
         type: number
         exclusiveMinimum: 0.0
@@ -584,8 +599,10 @@ properties:
         description: instability thresholds
     default:
       wheel: ws1-mean
-      step_control: max-depth
+      step_control: adaptive
       max_depth_per_step_mm: 0.1
+      min_depth_per_step_mm: 0.00625
+      step_tolerance: 0.1
       distance_per_step_km: 1000.0
       max_step_growth: null
       max_distance_km: 150000.0

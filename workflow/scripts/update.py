@@ -18,7 +18,8 @@ def main(sm):
                 update=sm.params.update_settings, contact=sm.params.contact, iteration=sm.params.iteration,
                 max_iterations=sm.params.max_iterations, out_profile=sm.output.profile, out_table=sm.output.table,
                 out_metrics=sm.output.metrics, previous_metrics=optional(sm, "previous_metrics"),
-                no_next_simulation=sm.params.no_next_simulation, contacts=sm.input.contacts)
+                no_next_simulation=sm.params.no_next_simulation, contacts=sm.input.contacts,
+                previous_wear=optional(sm, "previous_wear"))
 
 
 run(snakemake, main)  # noqa: F821
