@@ -31,6 +31,7 @@ rule update:
     benchmark:
         bench_of("update", "{strategy}/iter_{iteration}")
     threads: 1
+    priority: 1
     resources:
         **RES["contact_table"],
     script:
