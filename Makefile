@@ -34,7 +34,7 @@ install: $(STAMP)
 run: install
 	@if [ ! -f Snakefile ]; then echo "No campaign is defined yet (no Snakefile): the workflow issue has not landed." >&2; exit 2; fi
 	@echo "make run: each job logs to results/<campaign>/logs/<rule>/...log (what each job did, a failure's traceback)"
-	$(SNAKEMAKE) --cores $(CORES) --scheduler greedy $(SMK_CONFIG)
+	$(SNAKEMAKE) --cores $(CORES) $(SMK_CONFIG)
 
 # The tiny campaign (780 m track, 2 strategies, 2 iterations; about a minute) and its report.
 demo: install
@@ -57,7 +57,7 @@ resume:
 	  fi; \
 	done
 	$(SNAKEMAKE) --unlock $(SMK_CONFIG)
-	$(SNAKEMAKE) --cores $(CORES) --scheduler greedy --rerun-incomplete $(SMK_CONFIG)
+	$(SNAKEMAKE) --cores $(CORES) --rerun-incomplete $(SMK_CONFIG)
 
 test: install
 	PATH=$(VENV)/bin:$$PATH $(PY) -m pytest -q

@@ -30,8 +30,6 @@ rule simulate:
     benchmark:
         bench_of("simulate", SIM_TAG)
     threads: 1
-    # the cascade's chain (simulate -> wear -> update) before the figures, which fill the idle cores
-    priority: 1
     resources:
         **RES["simulate"],
     script:

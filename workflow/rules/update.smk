@@ -31,7 +31,6 @@ rule update:
     benchmark:
         bench_of("update", "{strategy}/iter_{iteration}")
     threads: 1
-    priority: 1
     resources:
         **RES["contact_table"],
     script:

@@ -33,10 +33,7 @@ rule wear:
         log_of("wear", "{strategy}/iter_{iteration}"),
     benchmark:
         bench_of("wear", "{strategy}/iter_{iteration}")
-    # one core: on a workstation the cascades run side by side, which beats two cores per wear job (a 2-thread
-    # job holds both cores of a 2-core machine); the SLURM profile gives it 2 (set-threads)
-    threads: 1
-    priority: 1
+    threads: 2
     resources:
         **RES["wear"],
     script:
