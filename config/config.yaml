@@ -40,8 +40,8 @@ strategies:
 
 # Iterations per cascade (simulate -> wear -> update); the DAG is static, a stopped cascade passes through at
 # about 1 s per iteration. Each cascade runs to its first stop (maintenance limit, update.max_distance_km,
-# instability) or to this count: 14 x 5 cascades took @@TIME@@ on a 2-core machine (docs/update.md,
-# "Long cascades"); with the default adaptive step control they reach 0.7-2.9 thousand km.
+# instability) or to this count: 14 x 5 cascades took 19 min 14 s on a 2-core machine (docs/update.md,
+# "Long cascades"); with the default adaptive step control they reach 650-2,715 km.
 max_iterations: 14
 
 # The mission's load cases (docs/workflow.md, "Load cases"): by default one case {name: nominal, weight: 1}. Several
