@@ -344,7 +344,7 @@ def simulate_step(*, table: Path_, wheel: Path_, rail: Path_, track: Path_, vehi
                                 out_status)
         return
     result = decimate_states(result, settings.states_decimation)
-    log.info("%d contact rows, %d state rows (every %d-th sample)", len(result.contacts), len(result.states),
+    log.info("%d contact rows, %d state rows (1 in %d output samples)", len(result.contacts), len(result.states),
              settings.states_decimation)
     write_simulation(result, out_contacts, out_states, precision=settings.output_precision)
     write_simulation_status(SimulationStatus("ok"), out_status)

@@ -585,7 +585,7 @@ def disk_table(iteration_dirs: Sequence[str | os.PathLike[str]],
                initial_dir: str | os.PathLike[str] | None = None) -> pd.DataFrame:
     """Disk used per results folder: ``folder``, ``strategy``, ``iteration``, ``simulation`` (the folder's
     simulation status, "" where it holds none), ``simulated_km`` (the mission distance where the folder holds
-    a simulation of its own, else 0), ``mb`` (every file below it, 10^6 bytes) and ``mb_per_simulated_km``
+    a simulation of its own, else 0; with several load cases the mission's distance once, not per case), ``mb`` (every file below it, 10^6 bytes) and ``mb_per_simulated_km``
     (empty where nothing was simulated: a stopped iteration's copies) and a last row ``total``.
 
     ``iteration_dirs`` follow the layout ``.../{strategy}/iter_{NNN}``; the simulation of iteration 0 lives in

@@ -404,7 +404,7 @@ def _adaptive_step(cfg: UpdateSettings, smoothed: np.ndarray, mission_distance: 
     if previous_wear_depth is None:
         raise ValueError("update.step_control = adaptive needs the previous iteration's mission wear "
                          "(previous_wear_depth) from iteration 1 on: it sizes the step on the rate's change")
-    prev_grid, prev_raw, _ = _driving_wear(wear_grid, previous_wear_depth, cfg)
+    _, prev_raw, _ = _driving_wear(wear_grid, previous_wear_depth, cfg)
     prev = np.zeros_like(prev_raw)
     prev[in_zone] = smooth_distribution(s_grid[in_zone], prev_raw[in_zone], cfg.smoothing_cutoff)
     error = step_error(smoothed / float(mission_distance), prev / float(previous_metrics.mission_distance_m))

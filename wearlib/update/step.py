@@ -135,8 +135,8 @@ def step_scale(
     ``max_mission_depth`` (m) is the maximum of the distribution the step is sized on (the smoothed one, so
     that the depth actually removed peaks at ``max_depth_per_step``); ``mission_distance`` (m) is the distance
     the simulated mission covers; ``cumulative_before`` (m) the distance of the previous steps.
-    ``previous_step_distance`` (m, None or 0 for the first step): with ``max_step_growth`` set, a max-depth
-    step is at most that factor times it, its depth scaled down in proportion (``limited``): Archard wear is
+    ``previous_step_distance`` (m, None or 0 for the first step): with ``max_step_growth`` set, a max-depth or
+    adaptive step is at most that factor times it, its depth scaled down in proportion (``limited``): Archard wear is
     linear in distance at a fixed profile, so the shorter step removes proportionally less. ``depth`` (m): the
     ``adaptive`` step's depth (:func:`adaptive_depth`; None: its first step's).
     Raises ``ValueError`` for a non-positive mission distance or, in the depth modes, zero wear.
