@@ -101,6 +101,8 @@ def run_cascade(settings, strategy: str, folder: str | os.PathLike[str], initial
         prev = root / f"iter_{i - 1:03d}" if i else None
         wheel = initial.wheel if i == 0 else prev / "profile_worn.csv"
         table = initial.table if i == 0 else prev / "contact_table_worn.parquet"
+        # the previous iteration's mission wear (iteration 0's is cached in the initial folder)
+        previous_wear = None if i == 0 else (initial.folder / f"wear_{strategy}.csv") if i == 1 else prev / "wear.csv"
         if i == 0:
             wear = initial.folder / f"wear_{strategy}.csv"
             stats = initial.folder / f"wear_stats_{strategy}.json"
@@ -121,8 +123,7 @@ def run_cascade(settings, strategy: str, folder: str | os.PathLike[str], initial
             wear, stats = here / "wear.csv", here / "wear_stats.json"
             wear_step(contacts=here / "contacts.parquet", simulation=sim_status, wheel=wheel, strategy=strategy,
                       wear=settings.wear, materials=settings.materials, fastsim=settings.fastsim, out_wear=wear,
-                      out_stats=stats, previous_metrics=prev / "metrics.json",
-                      previous_wear=(initial.folder / f"wear_{strategy}.csv") if i == 1 else prev / "wear.csv",
+                      out_stats=stats, previous_metrics=prev / "metrics.json", previous_wear=previous_wear,
                       previous_stats=(initial.folder / f"wear_stats_{strategy}.json") if i == 1
                       else prev / "wear_stats.json")
         update_step(wheel=wheel, table=table, wear=wear, wear_stats=stats, simulation=sim_status, rail=initial.rail,
@@ -131,8 +132,7 @@ def run_cascade(settings, strategy: str, folder: str | os.PathLike[str], initial
                     out_table=here / "contact_table_worn.parquet", out_metrics=here / "metrics.json",
                     previous_metrics=prev / "metrics.json" if prev else None,
                     contacts=initial.contacts if i == 0 else here / "contacts.parquet",
-                    previous_wear=None if i == 0 else (initial.folder / f"wear_{strategy}.csv") if i == 1
-                    else prev / "wear.csv")
+                    previous_wear=previous_wear)
         m = read_metrics(here / "metrics.json")
         run.metrics.append(m)
         run.profiles.append(here / "profile_worn.csv")
